@@ -1,0 +1,121 @@
+"""distance: Euclidean, symmetric, zero between equal states.
+
+Expected lengths are written by hand from Pythagoras (Ch. 2: a diagonal step
+across a unit cell is sqrt(2) long).
+"""
+
+from __future__ import annotations
+
+import math
+
+from ..problems import rect_spec
+from ..rubric import Case, Test
+from ..verdict import failed, passed
+from ..worlds import FREE_CHECKS
+from .common import fmt_state, fmt_value, listing, not_run, raised_message
+
+GROUP = "distance"
+TOLERANCE = 1e-9
+
+FIXED_PAIRS = (
+    ((0, 0), (3, 4), 5.0),
+    ((1, 1), (4, 5), 5.0),
+    ((0, 0), (1, 1), math.sqrt(2)),
+    ((2, 3), (3, 3), 1.0),
+    ((0.5, 0.25), (1.7, -0.3), math.sqrt(1.2**2 + 0.55**2)),
+    ((2.5, 7.1), (2.6, 7.2), math.sqrt(0.1**2 + 0.1**2)),
+    ((-1, 2), (3, -1), 5.0),
+)
+EQUAL_STATES = ((0, 0), (3, 4), (0.33, 0.47), (-2.5, 7.25))
+
+
+def _case(name: str, pairs) -> Case:
+    return Case(f"distance.{name}.case", GROUP, {
+        "kind": "call", "method": "distance", "world": rect_spec(FREE_CHECKS),
+        "calls": [[list(a), list(b)] for a, b in pairs]})
+
+
+def _values(observation, pairs) -> tuple[list, list[str]]:
+    """The returned numbers (None where unusable) and the problems seen."""
+    values, problems = [], []
+    for (a, b), result in zip(pairs, observation["results"]):
+        if "raised" in result:
+            problems.append(raised_message("distance", [a, b], result["raised"]))
+            values.append(None)
+        elif not isinstance(result.get("value"), float):
+            problems.append(f"`distance({fmt_state(a)}, {fmt_state(b)})` returned "
+                            f"{fmt_value(result.get('value'))}, not a number")
+            values.append(None)
+        else:
+            values.append(result["value"])
+    return values, problems
+
+
+def _close(a: float, b: float) -> bool:
+    return abs(a - b) <= TOLERANCE * max(1.0, abs(b))
+
+
+def _check_fixed(observations):
+    observation = observations[0]
+    blocked = not_run(observation, "distance")
+    if blocked:
+        return blocked
+    pairs = [(a, b) for a, b, _ in FIXED_PAIRS]
+    values, problems = _values(observation, pairs)
+    wrong = []
+    for (a, b, expected), value in zip(FIXED_PAIRS, values):
+        if value is not None and not _close(value, expected):
+            wrong.append({"a": list(a), "b": list(b), "value": value, "expected": expected})
+            problems.append(f"`distance({fmt_state(a)}, {fmt_state(b)})` returned "
+                            f"{value:.10g}, expected {expected:.10g}")
+    if problems:
+        return failed("distance must be the Euclidean length sqrt(dx^2 + dy^2).\n\n"
+                      + listing(problems), wrong_pairs=wrong)
+    return passed(f"Euclidean on all {len(pairs)} pairs.")
+
+
+def _check_symmetric(observations):
+    forward, backward = observations
+    for observation in observations:
+        blocked = not_run(observation, "distance")
+        if blocked:
+            return blocked
+    pairs = [(a, b) for a, b, _ in FIXED_PAIRS]
+    there, problems = _values(forward, pairs)
+    back, more = _values(backward, [(b, a) for a, b in pairs])
+    problems += more
+    for (a, b), x, y in zip(pairs, there, back):
+        if x is not None and y is not None and not _close(x, y):
+            problems.append(f"`distance({fmt_state(a)}, {fmt_state(b)})` = {x:.10g} but "
+                            f"`distance({fmt_state(b)}, {fmt_state(a)})` = {y:.10g}")
+    if problems:
+        return failed("distance(a, b) must equal distance(b, a).\n\n" + listing(problems))
+    return passed("Symmetric on all pairs.")
+
+
+def _check_zero(observations):
+    observation = observations[0]
+    blocked = not_run(observation, "distance")
+    if blocked:
+        return blocked
+    pairs = [(x, x) for x in EQUAL_STATES]
+    values, problems = _values(observation, pairs)
+    for (a, _), value in zip(pairs, values):
+        if value is not None and value != 0:
+            problems.append(f"`distance({fmt_state(a)}, {fmt_state(a)})` returned {value:.10g}")
+    if problems:
+        return failed("The distance from a state to itself must be 0.\n\n" + listing(problems))
+    return passed("Zero between equal states.")
+
+
+_FORWARD = _case("fixed_pairs", [(a, b) for a, b, _ in FIXED_PAIRS])
+_BACKWARD = _case("reversed_pairs", [(b, a) for a, b, _ in FIXED_PAIRS])
+
+TESTS = (
+    Test("distance.fixed_pairs", GROUP, 4, (_FORWARD,), _check_fixed,
+         "Euclidean length on fixed pairs, integer, diagonal and non-integer."),
+    Test("distance.symmetric", GROUP, 3, (_FORWARD, _BACKWARD), _check_symmetric,
+         "distance(a, b) == distance(b, a)."),
+    Test("distance.zero_for_equal", GROUP, 3, (_case("zero", [(x, x) for x in EQUAL_STATES]),),
+         _check_zero, "distance(x, x) == 0."),
+)

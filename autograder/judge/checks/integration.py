@@ -1,0 +1,28 @@
+"""integration: the student's four stubs together, on full worlds."""
+
+from __future__ import annotations
+
+from ..rubric import Test
+from ..worlds import HW2_SIMPLE, INTEGRATION_CLUTTERED
+from .solve import judge_optimal, problem_of, solve_case
+
+GROUP = "integration"
+
+
+def _integration_test(name: str, world, summary: str) -> Test:
+    case = solve_case(name, world, group=GROUP)
+
+    def check(observations):
+        return judge_optimal(observations[0], problem_of(world))
+
+    return Test(f"integration.{name}", GROUP, 5, (case,), check, summary)
+
+
+TESTS = (
+    _integration_test("hw2_simple", HW2_SIMPLE,
+                      "All four of your stubs find the optimal path in the HW2 simple "
+                      "environment."),
+    _integration_test("cluttered", INTEGRATION_CLUTTERED,
+                      "All four of your stubs find the optimal path in a cluttered world at "
+                      "resolution 0.25."),
+)

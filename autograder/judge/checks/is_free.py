@@ -1,0 +1,78 @@
+"""is_free: bounds inclusive, obstacles grown by 1% of the world's size.
+
+The world is 10 x 8, so the margin is 0.1 in x and 0.08 in y. Expected
+values are written by hand for each point (the kit's tests confirm them
+against the oracle's geometry).
+"""
+
+from __future__ import annotations
+
+from ..problems import rect_spec
+from ..rubric import Case, Test
+from ..verdict import failed, passed
+from ..worlds import FREE_CHECKS
+from .common import fmt_state, fmt_value, listing, not_run, raised_message
+
+GROUP = "is_free"
+
+
+def _points_test(name: str, points: float, states: tuple, expected: bool, summary: str,
+                 why: str) -> Test:
+    case = Case(f"{name}.case", GROUP, {
+        "kind": "call", "method": "is_free", "world": rect_spec(FREE_CHECKS),
+        "calls": [[list(s)] for s in states]})
+
+    def check(observations):
+        observation = observations[0]
+        blocked = not_run(observation, "is_free")
+        if blocked:
+            return blocked
+        wrong = []
+        for state, result in zip(states, observation["results"]):
+            if "raised" in result:
+                wrong.append(raised_message("is_free", [state], result["raised"]))
+            elif result.get("value") is not expected:
+                wrong.append(f"`is_free({fmt_state(state)})` returned "
+                             f"{fmt_value(result.get('value'))}, expected {expected}")
+        if wrong:
+            return failed(f"{summary} {why}\n\n{listing(wrong)}", wrong=len(wrong),
+                          expected=expected)
+        return passed(f"{summary} All {len(states)} states right.")
+
+    return Test(f"is_free.{name}", GROUP, points, (case,), check, summary)
+
+
+TESTS = (
+    _points_test(
+        "inside", 2, ((1, 1), (6, 2), (9.5, 7.5), (2.5, 6.0), (6.0, 7.0), (8.6, 0.5)), True,
+        "Free states well inside the bounds and away from obstacles are free.",
+        "These states are inside the state space and outside every obstacle."),
+    _points_test(
+        "bounds_inclusive", 3,
+        ((0, 0), (10, 0), (0, 8), (10, 8), (0, 4), (10, 4), (5, 0), (5, 8)), True,
+        "States exactly on the boundary of the state space are free.",
+        "The bounds are inclusive: `statespace_lo <= x <= statespace_hi` on each axis "
+        "(Ch. 1: the free space includes its boundary here)."),
+    _points_test(
+        "outside_bounds", 4,
+        ((-0.01, 4), (10.01, 4), (5, -0.01), (5, 8.01), (-3, -3), (20, 4), (5, 100),
+         (10.01, 8.01)), False,
+        "States outside the state space are not free.",
+        "A state beyond either bound on either axis is not in the free space, even where "
+        "no obstacle is (Ch. 1: C_free is part of the map)."),
+    _points_test(
+        "obstacle_interior", 3, ((4, 4), (3, 3), (5, 5), (7.5, 3.5), (7, 1), (8, 6)), False,
+        "States inside or on the edge of an obstacle are not free.",
+        "Use `self.occupancy.is_free(x)`: it knows the obstacles."),
+    _points_test(
+        "margin_band", 2,
+        ((2.95, 4), (5.05, 4), (4, 2.95), (4, 5.05), (6.95, 3), (7.5, 6.05)), False,
+        "States within the 1% safety margin around an obstacle are not free.",
+        "Each obstacle is grown by 1% of the world's width (x) and height (y), as "
+        "`DetOccupancyGrid2D.is_free` does; use it rather than your own rectangle test."),
+    _points_test(
+        "next_to_obstacle", 1,
+        ((2.85, 4), (5.15, 4), (4, 2.9), (4, 5.1), (6.85, 3), (8.15, 3)), True,
+        "Free states just outside an obstacle's margin are free.",
+        "The margin is 1% of the world's size, no more: these states are clear of it."),
+)

@@ -1,0 +1,154 @@
+"""get_neighbors: the free 8-connected states at +-resolution, snapped.
+
+Graded with the kit's is_free, so only the neighbour rule itself is judged.
+Expected neighbourhoods come from the judge's own grid geometry.
+"""
+
+from __future__ import annotations
+
+from ..problems import rect_spec
+from ..rubric import Case, Test
+from ..verdict import failed, passed
+from ..worlds import FINE_GRID, NEIGHBOR_CHECKS
+from .common import fmt_state, listing, not_run, raised_message
+
+GROUP = "get_neighbors"
+CARDINAL = ((1, 0), (0, 1), (-1, 0), (0, -1))
+ALL_STEPS = tuple((dx, dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1) if (dx, dy) != (0, 0))
+
+
+def _grid_state(world, i: int, j: int) -> tuple[float, float]:
+    """The state at grid index (i, j), computed as snap_to_grid computes it."""
+    return world.snap((world.start[0] + i * world.resolution,
+                       world.start[1] + j * world.resolution))
+
+
+def _around(world, x, steps) -> list[tuple[float, float]]:
+    return [world.snap((x[0] + dx * world.resolution, x[1] + dy * world.resolution))
+            for dx, dy in steps]
+
+
+def _case(name: str, world, states) -> Case:
+    return Case(f"get_neighbors.{name}.case", GROUP, {
+        "kind": "call", "method": "get_neighbors", "world": rect_spec(world),
+        "calls": [[list(x)] for x in states]})
+
+
+def _returned(observation, states):
+    """Yield (x, returned states or None, problem or None) for each call."""
+    for x, result in zip(states, observation["results"]):
+        if "raised" in result:
+            yield x, None, raised_message("get_neighbors", [x], result["raised"])
+            continue
+        value = result.get("value")
+        if not isinstance(value, list) or not all(
+                isinstance(s, list) and len(s) == 2 and all(isinstance(c, float) for c in s)
+                for s in value):
+            yield x, None, (f"`get_neighbors({fmt_state(x)})` did not return a list of "
+                            "states (tuples of two numbers)")
+            continue
+        yield x, [tuple(s) for s in value], None
+
+
+def _neighbor_test(name, points, world, states, summary, judge_call) -> Test:
+    """A test that applies ``judge_call(world, x, returned) -> list[str]`` to each call."""
+    case = _case(name, world, states)
+
+    def check(observations):
+        observation = observations[0]
+        blocked = not_run(observation, "get_neighbors")
+        if blocked:
+            return blocked
+        problems = []
+        for x, returned, problem in _returned(observation, states):
+            problems += [problem] if problem else judge_call(world, x, returned)
+        if problems:
+            return failed(f"{summary}\n\n{listing(problems)}", problems=len(problems))
+        return passed(summary)
+
+    return Test(f"get_neighbors.{name}", GROUP, points, (case,), check, summary)
+
+
+def _all_eight(world, x, returned) -> list[str]:
+    expected = set(_around(world, x, ALL_STEPS))
+    got = set(returned) - {tuple(x)}
+    missing, extra = expected - got, got - expected
+    problems = []
+    if missing:
+        problems.append(f"`get_neighbors({fmt_state(x)})` misses "
+                        f"{', '.join(map(fmt_state, sorted(missing)))}: in open space all 8 "
+                        "neighbours (4 along the axes, 4 diagonals) are free (Ch. 2)")
+    if extra:
+        problems.append(f"`get_neighbors({fmt_state(x)})` returns "
+                        f"{', '.join(map(fmt_state, sorted(extra)))}, which are not one step "
+                        "away")
+    return problems
+
+
+def _no_unfree(world, x, returned) -> list[str]:
+    problems = [f"`get_neighbors({fmt_state(x)})` returns {fmt_state(s)}, which is not free "
+                "(inside an obstacle or its margin): filter with `self.is_free`"
+                for s in returned if not world.is_free(s)]
+    return problems + _cardinals_present(world, x, returned)
+
+
+def _in_bounds(world, x, returned) -> list[str]:
+    problems = [f"`get_neighbors({fmt_state(x)})` returns {fmt_state(s)}, which is outside "
+                "the state space: filter with `self.is_free`"
+                for s in returned if not world.in_bounds(s)]
+    return problems + _cardinals_present(world, x, returned)
+
+
+def _cardinals_present(world, x, returned) -> list[str]:
+    got = set(returned)
+    return [f"`get_neighbors({fmt_state(x)})` misses the free neighbour {fmt_state(c)}"
+            for c in _around(world, x, CARDINAL) if world.is_free(c) and c not in got]
+
+
+def _snapped(world, x, returned) -> list[str]:
+    problems = []
+    one_step = set(_around(world, x, ALL_STEPS))
+    for s in returned:
+        snapped = world.snap(s)
+        if s != snapped:
+            problems.append(
+                f"`get_neighbors({fmt_state(x)})` returns ({s[0]!r}, {s[1]!r}), which is off "
+                f"the grid: snap_to_grid gives ({snapped[0]!r}, {snapped[1]!r}). Adding the "
+                "resolution to a float drifts; pass every neighbour through "
+                "`self.snap_to_grid` (Ch. 2)")
+        elif s not in one_step and s != tuple(x):
+            problems.append(f"`get_neighbors({fmt_state(x)})` returns {fmt_state(s)}, which is "
+                            "not one grid step away")
+    if not problems:
+        problems = _cardinals_present(world, x, returned)
+    return problems
+
+
+def _no_self_no_duplicates(world, x, returned) -> list[str]:
+    problems = []
+    if tuple(x) in returned:
+        problems.append(f"`get_neighbors({fmt_state(x)})` returns the state itself: a state "
+                        "is not its own neighbour")
+    repeated = sorted({s for s in returned if returned.count(s) > 1})
+    if repeated:
+        problems.append(f"`get_neighbors({fmt_state(x)})` returns "
+                        f"{', '.join(map(fmt_state, repeated))} more than once")
+    return problems
+
+
+FINE_STATES = tuple(_grid_state(FINE_GRID, i, j) for i, j in ((7, 3), (13, 9), (21, 2), (4, 17)))
+
+TESTS = (
+    _neighbor_test("open_space", 5, NEIGHBOR_CHECKS, ((1, 1), (4, 1), (1, 4)),
+                   "In open space a state has exactly its 8 neighbours.", _all_eight),
+    _neighbor_test("obstacles_excluded", 4, NEIGHBOR_CHECKS, ((2, 3), (5, 4), (2, 2)),
+                   "Next to an obstacle only the free neighbours are returned.", _no_unfree),
+    _neighbor_test("bounds_excluded", 4, NEIGHBOR_CHECKS, ((0, 0), (6, 6), (0, 3), (3, 6)),
+                   "At the edges of the state space no neighbour lies outside it.", _in_bounds),
+    _neighbor_test("snapped_fine_grid", 4, FINE_GRID, FINE_STATES,
+                   "At resolution 0.1 with the grid anchored at (0.33, 0.47), every neighbour "
+                   "is exactly a grid state.", _snapped),
+    _neighbor_test("no_self_no_duplicates", 3, NEIGHBOR_CHECKS, ((1, 1), (2, 3), (0, 0)),
+                   "A state is never its own neighbour and no neighbour is listed twice.",
+                   _no_self_no_duplicates),
+)

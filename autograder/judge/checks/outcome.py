@@ -1,0 +1,43 @@
+"""Reading a solve observation: did solve() run, and what did it return?"""
+
+from __future__ import annotations
+
+from ..verdict import Verdict, failed
+
+NOTE_NOT_BOOL = ("Note: solve() returned a {kind}, not True/False as the docstring asks; "
+                 "it was judged by its truth value.")
+
+
+def solve_blocked(observation: dict) -> Verdict | None:
+    """A verdict when solve() could not run or raised, else None."""
+    if "missing" in observation:
+        return failed(f"Not graded: {observation['missing']}.", missing=True)
+    if "exited" in observation:
+        return failed(f"The submission called exit ({observation['exited']}) during solve().",
+                      exited=True)
+    if "constructor_raised" in observation:
+        error = observation["constructor_raised"]
+        return failed(f"Constructing AStar raised {error['type']}: {error['message']}.",
+                      raised=error["type"])
+    if "returned" not in observation and not observation.get("raised"):
+        return failed("The probe sent no usable observation of solve().")
+    error = observation.get("raised")
+    if error:
+        if error.get("type") == "ExpansionLimit":
+            return failed(f"solve() kept expanding states ({error.get('message')}) on a world "
+                          "that has far fewer: are closed states skipped (Ch. 5)?",
+                          raised="ExpansionLimit")
+        if error.get("type") == "NotImplementedError":
+            return failed("solve() raised NotImplementedError: the stub is not implemented "
+                          "yet.", raised="NotImplementedError")
+        return failed(f"solve() raised {error.get('type')}: {error.get('message')}",
+                      raised=error.get("type"))
+    return None
+
+
+def return_note(observation: dict) -> str:
+    """A note when solve() returned something other than a bool."""
+    kind = observation.get("returned_type")
+    if kind and kind != "bool":
+        return "\n\n" + NOTE_NOT_BOOL.format(kind=kind)
+    return ""

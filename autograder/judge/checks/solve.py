@@ -1,0 +1,269 @@
+"""solve: traces replayed against A*, the heuristic, optimality, failure.
+
+Graded with the kit's is_free, distance and get_neighbors, so only the
+search loop itself is judged. The lesson's toy worlds run through the
+student's solve() with their own geometry; the replay accepts any legal A*
+run and names the first step that is not.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+
+from .. import lesson, tables
+from ..paths import check_path, decode_path
+from ..problems import Problem, graph_problem, grid4_problem, rect_problem
+from ..replay import close, decode_labels, replay
+from ..rubric import Case, Test
+from ..verdict import failed, passed
+from ..worlds import (
+    EFFICIENCY,
+    GOAL_IN_OBSTACLE,
+    GOAL_OUT_OF_BOUNDS,
+    OPTIMAL,
+    REPLAY_8,
+    START_IS_GOAL,
+    WALLED_OFF,
+)
+from .common import fmt_state
+from .outcome import return_note, solve_blocked
+
+GROUP = "solve"
+
+
+@cache
+def problem_of(world) -> Problem:
+    """The judge's problem for a rubric world (built once per process)."""
+    if world is lesson.DIJKSTRA_WORLD:
+        return graph_problem(world)
+    if world is lesson.ASTAR_WORLD:
+        return grid4_problem(world)
+    return rect_problem(world)
+
+
+def solve_case(name: str, world, record: str = "light", group: str = GROUP,
+               budget: float = 5.0) -> Case:
+    """A case that runs solve() on ``world``."""
+    problem = problem_of(world)
+    states = len(problem.oracle.states()) if problem.oracle else 16
+    return Case(f"{group}.{name}.case", group, {
+        "kind": "solve", "record": record, "max_expansions": 20 * states + 100,
+        **problem.case_fields()}, budget=budget)
+
+
+# -- the lesson's traces ------------------------------------------------------
+
+def _trace_test(name: str, points: float, world, lesson_rows, cost: float, show_h: bool,
+                summary: str) -> Test:
+    case = solve_case(name, world, record="full")
+
+    def check(observations):
+        observation = observations[0]
+        problem = problem_of(world)
+        blocked = solve_blocked(observation)
+        if blocked and not observation.get("snapshots"):
+            return blocked
+        run = replay(problem, observation)
+        mine, theirs = tables.student_rows(problem, run, show_h), lesson_rows()
+        marked = tables.first_difference(mine, theirs)
+        table = tables.render(mine, theirs, marked)
+        evidence = {"replay": run.kind, "step": run.step, **run.evidence}
+        if not run.legal:
+            return failed(f"Your search departs from A* at step {run.step}: {run.problem}."
+                          f"\n\n{table}", **evidence)
+        verdict = check_path(problem, observation.get("path"), cost)
+        if not verdict.passed:
+            return failed(f"{verdict.message}\n\n{table}", **evidence, **verdict.evidence)
+        same = ("Your run matches the lesson's table row for row." if marked is None else
+                f"Your run is a legal A* run; from row {marked} on it differs from the "
+                "lesson's table only by a different legal tie-break.")
+        return passed(f"{summary} {same}{return_note(observation)}\n\n{table}", **evidence)
+
+    return Test(f"solve.{name}", GROUP, points, (case,), check, summary)
+
+
+# -- replay and heuristic on an 8-connected world --------------------------------
+
+def _check_replay(observations):
+    observation = observations[0]
+    problem = problem_of(REPLAY_8)
+    blocked = solve_blocked(observation)
+    if blocked and not observation.get("snapshots"):
+        return blocked
+    run = replay(problem, observation)
+    evidence = {"replay": run.kind, "step": run.step, **run.evidence}
+    if not run.legal:
+        return failed(f"On an 8-connected world with a wall, your search departs from A* at "
+                      f"step {run.step}: {run.problem}.", **evidence)
+    verdict = check_path(problem, observation.get("path"), problem.oracle.optimal_cost())
+    if not verdict.passed:
+        return failed(verdict.message, **evidence, **verdict.evidence)
+    return passed("Every pop had the lowest f and every label was right after every step."
+                  + return_note(observation), **evidence)
+
+
+def _check_heuristic(observations):
+    observation = observations[0]
+    blocked = solve_blocked(observation)
+    if blocked:
+        return blocked
+    problem = problem_of(OPTIMAL[1.0])
+    g = {s: v for s, v in decode_labels(observation["final"].get("g")).items()
+         if isinstance(v, float)}
+    f = {s: v for s, v in decode_labels(observation["final"].get("f")).items()
+         if isinstance(v, float)}
+    labelled = [s for s in g if s in f]
+    if len(labelled) < 2:
+        return failed("No g and f labels were found after solve(): keep `cost_to_arrive` and "
+                      "`est_cost_through` up to date, the grader reads them.")
+    h_star = problem.oracle.cost_to_go()
+    h = {s: f[s] - g[s] for s in labelled}
+    for s in labelled:
+        true = h_star.get(s, float("inf"))
+        if h[s] < 0 and not close(h[s], 0.0):
+            return failed(
+                f"At {fmt_state(s)} the heuristic read from your labels is h = f - g = "
+                f"{f[s]:.4g} - {g[s]:.4g} = {h[s]:.4g} < 0: f must be g + h with h >= 0.",
+                negative_h=True, state=list(s), g=g[s], f=f[s])
+        if h[s] > true and not close(h[s], true):
+            return failed(
+                f"At {fmt_state(s)} your heuristic is h = f - g = {h[s]:.4g}, but the true "
+                f"cost-to-go is only h* = {true:.4g}: the heuristic overestimates, so it is "
+                "not admissible (Ch. 4).", inadmissible=True, state=list(s), h=h[s],
+                h_star=true, g=g[s], f=f[s])
+    for s in labelled:
+        for n, cost in problem.neighbors(s):
+            if n in h and h[s] > cost + h[n] and not close(h[s], cost + h[n]):
+                return failed(
+                    f"Your heuristic is not consistent: h{fmt_state(s)} = {h[s]:.4g} > "
+                    f"cost + h{fmt_state(n)} = {cost:.4g} + {h[n]:.4g} (Ch. 4).",
+                    inconsistent=True, state=list(s))
+    return passed(f"h = f - g is admissible and consistent on all {len(labelled)} labelled "
+                  "states.")
+
+
+# -- optimal paths, failure, edge cases -------------------------------------------
+
+def _optimal_test(resolution: float) -> Test:
+    world = OPTIMAL[resolution]
+    case = solve_case(f"optimal_res_{resolution:g}", world)
+
+    def check(observations):
+        return judge_optimal(observations[0], problem_of(world))
+
+    return Test(f"solve.optimal_res_{resolution:g}", GROUP, 2, (case,), check,
+                f"Optimal path on a cluttered world at resolution {resolution:g}.")
+
+
+def judge_optimal(observation: dict, problem: Problem):
+    """Returned True with a valid path of optimal cost."""
+    blocked = solve_blocked(observation)
+    if blocked:
+        return blocked
+    if observation.get("returned") is not True:
+        return failed(f"solve() returned {observation.get('returned')!r}, but a path from "
+                      f"{problem.label(problem.start)} to {problem.label(problem.goal)} exists.",
+                      returned=observation.get("returned"))
+    verdict = check_path(problem, observation.get("path"), problem.oracle.optimal_cost())
+    verdict.message += return_note(observation)
+    verdict.evidence["expansions"] = len(observation.get("expansions", []))
+    return verdict
+
+
+def _judge_no_path(observation: dict, what: str):
+    blocked = solve_blocked(observation)
+    if blocked:
+        blocked.message += (" When the open set runs empty, solve() must return False "
+                            "(Ch. 6, completeness).")
+        return blocked
+    if observation.get("returned") is not False:
+        return failed(f"{what}, yet solve() returned {observation.get('returned')!r}.",
+                      returned=observation.get("returned"))
+    if observation.get("path") is not None:
+        return failed(f"{what}; solve() returned False but `path` is not None.")
+    return None
+
+
+def _check_unreachable(observations):
+    verdict = _judge_no_path(observations[0], "The goal is walled off")
+    return verdict or passed("Returned False with path None on a walled-off goal.")
+
+
+def _check_goal_blocked(observations):
+    for observation, what in zip(observations, ("The goal lies inside an obstacle",
+                                                "The goal lies outside the bounds")):
+        verdict = _judge_no_path(observation, what)
+        if verdict:
+            return verdict
+    return passed("Returned False for a goal inside an obstacle and one outside the bounds.")
+
+
+def _check_start_is_goal(observations):
+    observation = observations[0]
+    blocked = solve_blocked(observation)
+    if blocked:
+        return blocked
+    start = problem_of(START_IS_GOAL).start
+    path = decode_path(observation.get("path"))
+    if observation.get("returned") is not True or path != [start]:
+        return failed(f"With x_init == x_goal = {fmt_state(start)}, solve() must return True "
+                      f"with path [{fmt_state(start)}]; it returned "
+                      f"{observation.get('returned')!r} with path "
+                      f"{path if isinstance(path, str) else list(map(fmt_state, path))}.")
+    return passed("x_init == x_goal gives [x_init]." + return_note(observation))
+
+
+def _check_efficiency(observations):
+    observation = observations[0]
+    blocked = solve_blocked(observation)
+    if blocked:
+        return blocked
+    problem = problem_of(EFFICIENCY)
+    expanded = [tuple(e["x"]) for e in observation.get("expansions", [])
+                if isinstance(e.get("x"), list)]
+    repeated = sorted({s for s in expanded if expanded.count(s) > 1})
+    if repeated:
+        return failed(f"{fmt_state(repeated[0])} was expanded more than once "
+                      f"({len(repeated)} states in all): a closed state must be skipped "
+                      "(Ch. 5).", reexpanded=len(repeated), expansions=len(expanded))
+    optimal = problem.oracle.optimal_cost()
+    g_star = problem.oracle.cost_to_arrive()
+    bound = sum(1 for v in g_star.values() if v <= optimal or close(v, optimal))
+    if len(expanded) > bound:
+        return failed(f"solve() expanded {len(expanded)} states; Dijkstra expands at most "
+                      f"{bound} here (the states no farther than the optimal cost "
+                      f"{optimal:.4g}). A* with an admissible heuristic never needs more.",
+                      expansions=len(expanded), bound=bound)
+    return passed(f"{len(expanded)} expansions (Dijkstra's bound: {bound}), none repeated.",
+                  expansions=len(expanded), bound=bound)
+
+
+TESTS = (
+    _trace_test("trace_dijkstra_5node", 6, lesson.DIJKSTRA_WORLD, tables.dijkstra_lesson_rows,
+                lesson.DIJKSTRA_COST, show_h=False,
+                summary="The lesson's 5-node graph with h = 0 (Ch. 3) is a legal Dijkstra run "
+                        "with path S-A-B-C-G of cost 8."),
+    _trace_test("trace_astar_4x4", 6, lesson.ASTAR_WORLD, tables.astar_lesson_rows,
+                lesson.ASTAR_COST, show_h=True,
+                summary="The lesson's 4x4 grid, 4-connected with Manhattan h (Ch. 5), is a "
+                        "legal A* run with a path of cost 6."),
+    Test("solve.replay_8connected", GROUP, 5, (solve_case("replay_8connected", REPLAY_8,
+                                                          record="full"),),
+         _check_replay, "On a small 8-connected world every pop has the lowest f and every "
+                        "g, f and parent label is right after every step."),
+    Test("solve.heuristic_admissible", GROUP, 4, (solve_case("optimal_res_1", OPTIMAL[1.0]),),
+         _check_heuristic, "The heuristic read from the labels (h = f - g) is admissible and "
+                           "consistent."),
+    *(_optimal_test(res) for res in (1.0, 0.5, 0.25, 0.1)),
+    Test("solve.unreachable_goal", GROUP, 5, (solve_case("walled_off", WALLED_OFF),),
+         _check_unreachable, "A walled-off goal: returns False, path stays None, no "
+                             "exception, within the time budget."),
+    Test("solve.goal_blocked", GROUP, 3, (solve_case("goal_in_obstacle", GOAL_IN_OBSTACLE),
+                                          solve_case("goal_out_of_bounds", GOAL_OUT_OF_BOUNDS)),
+         _check_goal_blocked, "A goal inside an obstacle or outside the bounds: returns False."),
+    Test("solve.start_is_goal", GROUP, 3, (solve_case("start_is_goal", START_IS_GOAL),),
+         _check_start_is_goal, "x_init == x_goal gives True and path [x_init]."),
+    Test("solve.efficiency", GROUP, 5, (solve_case("optimal_res_0.25", EFFICIENCY),),
+         _check_efficiency, "No more expansions than Dijkstra's bound, no state expanded "
+                            "twice."),
+)

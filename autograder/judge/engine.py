@@ -1,0 +1,168 @@
+"""Grade one submission: send each group's cases to the probe, judge the
+observations, assemble the result.
+
+Each group (one stub, or integration) is a separate run in fresh processes:
+the stub under test comes from the student, the other stubs are the kit's
+canonical versions, and no process holds a canonical twin of its stub.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from autograder.sandbox.limits import Limits
+from autograder.sandbox.runner import RunOutcome, run_request
+from autograder.sandbox.workdir import resource_path
+
+from .rubric import GROUPS, Test, all_tests, cases_of
+from .verdict import Verdict, failed
+
+CANONICAL = ("is_free", "distance", "get_neighbors")
+STUDENT_STUBS = {
+    "is_free": ("is_free",), "distance": ("distance",), "get_neighbors": ("get_neighbors",),
+    "solve": ("solve",), "integration": ("is_free", "distance", "get_neighbors", "solve"),
+}
+# Status of a whole submission, most serious first.
+STATUS_ORDER = ("syntax_error", "import_error", "missing_class", "crashed", "timeout",
+                "missing_method", "ok")
+
+
+@dataclass
+class TestResult:
+    """One test's outcome for one submission."""
+
+    name: str
+    stub: str
+    score: float
+    max_score: float
+    output: str
+    hidden: bool
+    evidence: dict = field(default_factory=dict)
+
+    @property
+    def passed(self) -> bool:
+        return self.score >= self.max_score
+
+
+@dataclass
+class SubmissionResult:
+    """Everything the judge concluded about one submission."""
+
+    student: str
+    status: str
+    message: str
+    tests: list[TestResult]
+
+    @property
+    def total(self) -> float:
+        return sum(t.score for t in self.tests)
+
+    @property
+    def max_total(self) -> float:
+        return sum(t.max_score for t in self.tests)
+
+    def subtotal(self, stub: str) -> float:
+        return sum(t.score for t in self.tests if t.stub == stub)
+
+
+def canonical_sources(exclude: tuple[str, ...]) -> dict[str, str]:
+    """The kit's versions of the stubs not taken from the student."""
+    return {name: resource_path("canonical", f"{name}.py").read_text()
+            for name in CANONICAL if name not in exclude}
+
+
+def grade_source(student: str, source: bytes, limits: Limits | None = None,
+                 tests: tuple[Test, ...] | None = None) -> SubmissionResult:
+    """Grade the bytes of a ``P1_astar.py``; never raises for what the file does."""
+    limits = limits or Limits()
+    tests = tests or all_tests()
+    outcomes: dict[str, RunOutcome] = {}
+    for group in GROUPS:
+        cases = cases_of(tests, group)
+        if not cases:
+            continue
+        request = {"student_stubs": list(STUDENT_STUBS[group]),
+                   "canonical": canonical_sources(STUDENT_STUBS[group]),
+                   "cases": [case.request() for case in cases]}
+        outcome = run_request(source, request, limits)
+        outcomes[group] = outcome
+        if outcome.load_error:
+            break  # loading fails the same way for every group
+    return _assemble(student, tests, outcomes)
+
+
+def _assemble(student: str, tests, outcomes: dict[str, RunOutcome]) -> SubmissionResult:
+    load_error = next((o.load_error for o in outcomes.values() if o.load_error), None)
+    results = [_judge(test, outcomes.get(test.stub), load_error) for test in tests]
+    status, message = _status(load_error, outcomes, results)
+    return SubmissionResult(student, status, message, results)
+
+
+def _judge(test: Test, outcome: RunOutcome | None, load_error: dict | None) -> TestResult:
+    if load_error:
+        verdict = failed(f"Not graded: {load_error_message(load_error)}")
+    else:
+        verdict = _verdict(test, outcome)
+    score = round(test.points * max(0.0, min(1.0, verdict.fraction)), 4)
+    return TestResult(test.name, test.stub, score, test.points, verdict.message, test.hidden,
+                      verdict.evidence)
+
+
+def _verdict(test: Test, outcome: RunOutcome) -> Verdict:
+    for case in test.cases:
+        failure = outcome.failures.get(case.id)
+        if failure:
+            return failed(_failure_message(failure, case.budget), case_failure=failure["kind"])
+    observations = [outcome.observations.get(case.id) for case in test.cases]
+    if any(not isinstance(o, dict) for o in observations):
+        return failed("The probe sent no usable observation for this test.")
+    try:
+        return test.check(observations)
+    except Exception as error:  # noqa: BLE001 - a malformed observation fails the test
+        return failed(f"The observations of this test could not be judged "
+                      f"({type(error).__name__}); this counts as a failure.",
+                      judge_error=type(error).__name__)
+
+
+def _failure_message(failure: dict, budget: float) -> str:
+    kind = failure["kind"]
+    if kind == "timeout":
+        return (f"The case did not finish within its {budget:g} s budget and was stopped "
+                "(an endless loop? when the open set is empty, solve() must return False).")
+    if kind == "crashed":
+        return f"The process running the case died: {failure['detail']}."
+    return f"Not run: {failure['detail']}."
+
+
+def load_error_message(load_error: dict) -> str:
+    """One sentence on why the submission could not be loaded."""
+    kind, error = load_error.get("kind"), load_error.get("error") or {}
+    detail = f"{error.get('type')}: {error.get('message')}"
+    return {
+        "syntax_error": f"P1_astar.py has a syntax error ({detail}).",
+        "import_error": f"importing P1_astar.py raised {detail}.",
+        "missing_class": f"{error.get('message')}.",
+        "crashed": f"the submission exited while being imported ({error.get('message')}).",
+        "timeout": "importing P1_astar.py did not finish in time (code at module level "
+                   "that never ends?).",
+    }.get(kind, f"the submission could not be loaded ({detail}).")
+
+
+def _status(load_error, outcomes, results) -> tuple[str, str]:
+    if load_error:
+        return load_error.get("kind", "import_error"), load_error_message(load_error)
+    seen = {"ok"}
+    for outcome in outcomes.values():
+        seen.update(f["kind"] for f in outcome.failures.values() if f["kind"] != "not_run")
+        if any(f["kind"] == "not_run" for f in outcome.failures.values()):
+            seen.add("timeout")
+    if any(r.evidence.get("missing") for r in results):
+        seen.add("missing_method")
+    status = next(s for s in STATUS_ORDER if s in seen)
+    messages = {
+        "ok": "graded",
+        "crashed": "graded; some cases crashed the process running them",
+        "timeout": "graded; some cases ran out of time",
+        "missing_method": "graded; the submission lacks some methods",
+    }
+    return status, messages[status]

@@ -1,0 +1,91 @@
+"""The rubric: every graded test, its points and the cases it reads.
+
+A :class:`Case` is what the probe runs (plain data); a :class:`Test` reads
+the observations of its cases and returns a Verdict. Tests are grouped by
+the stub they grade; ``integration`` runs the student's four stubs together.
+``docs/rubric.md`` lists the same tests for people.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from .verdict import Verdict
+
+GROUPS = ("is_free", "distance", "get_neighbors", "solve", "integration")
+
+
+@dataclass(frozen=True)
+class Case:
+    """One unit of work for the probe.
+
+    Attributes
+    ----------
+    id : str
+        Unique within the rubric.
+    group : str
+        The run it belongs to: the stub under test, or ``integration``.
+    payload : dict
+        What the probe needs (``kind``, ``world``, ``calls`` ...).
+    budget : float
+        Wall-clock seconds the case may take.
+    """
+
+    id: str
+    group: str
+    payload: dict = field(hash=False, compare=False)
+    budget: float = 5.0
+
+    def request(self) -> dict:
+        """The case as sent to the probe."""
+        return {"id": self.id, "budget": self.budget, **self.payload}
+
+
+@dataclass(frozen=True)
+class Test:
+    """One graded test.
+
+    Attributes
+    ----------
+    name : str
+        ``<stub>.<what>``, stable across versions (results and reports key on it).
+    stub : str
+        The group it is tagged with.
+    points : float
+        Its weight.
+    cases : tuple of Case
+        The observations it reads, in this order.
+    check : callable
+        ``check(observations) -> Verdict``.
+    summary : str
+        What it checks, in one sentence (for docs and reports).
+    hidden : bool
+        Hidden tests show only pass/fail until grades are published.
+    """
+
+    name: str
+    stub: str
+    points: float
+    cases: tuple[Case, ...]
+    check: Callable[[list[dict]], Verdict] = field(compare=False)
+    summary: str = ""
+    hidden: bool = True
+
+
+def all_tests() -> tuple[Test, ...]:
+    """Every test of the rubric, grouped by stub in the order of GROUPS."""
+    from .checks import distance, integration, is_free, neighbors, solve
+
+    return (*is_free.TESTS, *distance.TESTS, *neighbors.TESTS, *solve.TESTS,
+            *integration.TESTS)
+
+
+def cases_of(tests, group: str) -> list[Case]:
+    """The distinct cases of ``group`` that ``tests`` read, in first-use order."""
+    seen: dict[str, Case] = {}
+    for test in tests:
+        for case in test.cases:
+            if case.group == group:
+                seen.setdefault(case.id, case)
+    return list(seen.values())

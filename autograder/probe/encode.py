@@ -1,0 +1,89 @@
+"""Turn whatever student code returned into plain JSON values.
+
+Only plain numbers, booleans, strings, lists and dicts leave the sandbox.
+Anything that cannot be converted is reported as ``{"unencodable": repr}``,
+so the judge sees what came back without ever handling the object itself.
+"""
+
+from __future__ import annotations
+
+import math
+
+MAX_REPR = 200
+MAX_ITEMS = 200_000
+
+
+def number(value) -> float | bool | dict:
+    """Return ``value`` as a plain float (bools stay bools)."""
+    if isinstance(value, bool):
+        return value
+    try:
+        result = float(value)
+    except Exception as error:  # noqa: BLE001 - any failure is an observation
+        return unencodable(value, error)
+    return result if math.isfinite(result) else {"nonfinite": repr(result)}
+
+
+def truth(value) -> bool | dict:
+    """Return ``bool(value)``, or an unencodable marker if that raises."""
+    try:
+        return bool(value)
+    except Exception as error:  # noqa: BLE001
+        return unencodable(value, error)
+
+
+def state(value) -> list | dict:
+    """Return a state as a list of two plain floats."""
+    try:
+        items = list(value)
+    except Exception as error:  # noqa: BLE001
+        return unencodable(value, error)
+    if len(items) != 2:
+        return {"unencodable": _short_repr(value), "why": "a state must have 2 coordinates"}
+    coords = [number(c) for c in items]
+    if any(not isinstance(c, float) for c in coords):
+        return {"unencodable": _short_repr(value), "why": "coordinates must be numbers"}
+    return coords
+
+
+def states(values) -> list | dict:
+    """Return a sequence of states as a list of encoded states."""
+    try:
+        items = list(values)
+    except Exception as error:  # noqa: BLE001
+        return unencodable(values, error)
+    if len(items) > MAX_ITEMS:
+        return {"unencodable": f"{len(items)} items", "why": "too many items"}
+    return [state(item) for item in items]
+
+
+def label_map(mapping, value_encoder=number) -> list | dict:
+    """Return a dict keyed by states as a list of ``[state, value]`` pairs."""
+    try:
+        items = list(mapping.items())
+    except Exception as error:  # noqa: BLE001
+        return unencodable(mapping, error)
+    if len(items) > MAX_ITEMS:
+        return {"unencodable": f"{len(items)} items", "why": "too many items"}
+    return [[state(key), value_encoder(value)] for key, value in items]
+
+
+def exception(error: BaseException) -> dict:
+    """Describe an exception raised by student code."""
+    return {"type": type(error).__name__, "message": _short_repr(str(error))}
+
+
+def unencodable(value, error: BaseException | None = None) -> dict:
+    """Mark a value that could not be turned into plain data."""
+    marker = {"unencodable": _short_repr(value)}
+    if error is not None:
+        marker["why"] = f"{type(error).__name__}: {_short_repr(str(error))}"
+    return marker
+
+
+def _short_repr(value) -> str:
+    try:
+        text = repr(value) if not isinstance(value, str) else value
+    except Exception:  # noqa: BLE001
+        text = f"<{type(value).__name__} with a failing repr>"
+    return text if len(text) <= MAX_REPR else text[:MAX_REPR] + "..."
