@@ -1,0 +1,1 @@
+"""``astar-kit grade``: find the submissions, grade them, write the results."""

@@ -1,0 +1,84 @@
+"""Write the grader's files: per-student results and the class grades.csv.
+
+Every file is written atomically (a temporary file renamed into place), so
+an interrupted batch never leaves a half-written result: a student either
+has a complete ``grading.json`` or is graded again on the next run.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import tempfile
+from pathlib import Path
+
+from autograder.judge.rubric import GROUPS
+
+CSV_COLUMNS = ("student", "total", "max", *GROUPS, "status")
+RECORD = "grading.json"
+
+
+def atomic_write(path: Path, data: str | bytes) -> None:
+    """Write ``data`` to ``path`` so that readers see the old or the new file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    raw = data.encode() if isinstance(data, str) else data
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(raw)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def dumps(value) -> str:
+    """Stable JSON: sorted keys, fixed indentation, trailing newline."""
+    return json.dumps(value, indent=2, sort_keys=True, ensure_ascii=False) + "\n"
+
+
+def gradescope_results(record: dict) -> dict:
+    """Gradescope's results.json for one student record."""
+    tests = [{
+        "name": t["name"], "score": t["score"], "max_score": t["max_score"],
+        "output": t["output"], "output_format": "md", "tags": [t["stub"]],
+        "visibility": t.get("visibility", "visible"),
+    } for t in record["tests"]]
+    return {"score": record["total"], "output": record["message"], "output_format": "md",
+            "tests": tests}
+
+
+def write_student(out: Path, record: dict) -> None:
+    """Write a student's results.json, then the record that marks them done."""
+    folder = out / record["student"]
+    atomic_write(folder / "results.json", dumps(gradescope_results(record)))
+    atomic_write(folder / RECORD, dumps(record))
+
+
+def read_record(out: Path, student: str) -> dict | None:
+    """The finished record of ``student``, or None if there is none (or it is torn)."""
+    path = out / student / RECORD
+    try:
+        return json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None
+
+
+def grades_csv(records: list[dict]) -> str:
+    """grades.csv: one row per student, a subtotal per stub, the status."""
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(CSV_COLUMNS)
+    for record in sorted(records, key=lambda r: r["student"]):
+        subtotals = [_number(record["subtotals"].get(group, 0)) for group in GROUPS]
+        writer.writerow([record["student"], _number(record["total"]),
+                         _number(record["max"]), *subtotals, record["status"]])
+    return buffer.getvalue()
+
+
+def _number(value: float) -> str:
+    return f"{value:g}"
