@@ -14,7 +14,8 @@ import sys
 # name -> (module, one-line help)
 COMMANDS = {
     "release": ("autograder.release.command", "build the student release from solutions/"),
-    "compare": ("autograder.compare.command", "compare Dijkstra, A*, weighted A* and greedy on a map"),
+    "compare": ("autograder.compare.command",
+                "compare Dijkstra, A*, weighted A* and greedy on a map"),
     "grade": ("autograder.grade.command", "grade submissions and write grades.csv and results"),
 }
 

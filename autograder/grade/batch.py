@@ -17,9 +17,11 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
 from autograder import __version__
-from autograder.judge.engine import SubmissionResult, grade_source
+from autograder.judge.engine import Runner, SubmissionResult, grade_source
 from autograder.judge.rubric import GROUPS, all_tests
 from autograder.sandbox.limits import Limits
+from autograder.sandbox.pool import ServerPool
+from autograder.sandbox.runner import run_request
 
 from .discover import Submission
 from .outputs import atomic_write, grades_csv, read_record, write_student
@@ -77,7 +79,7 @@ def no_submission_result(student: str, problem: str) -> SubmissionResult:
     return SubmissionResult(student, "no_submission", problem, tests)
 
 
-def grade_one(submission: Submission, limits: Limits) -> dict:
+def grade_one(submission: Submission, limits: Limits, runner: Runner = run_request) -> dict:
     """Grade one submission and return its record (never raises for the student)."""
     started = time.monotonic()
     source, problem = source_of(submission)
@@ -85,7 +87,7 @@ def grade_one(submission: Submission, limits: Limits) -> dict:
         result = no_submission_result(submission.student, problem)
     else:
         try:
-            result = grade_source(submission.student, source, limits)
+            result = grade_source(submission.student, source, limits, runner=runner)
         except Exception as error:  # noqa: BLE001 - the grader's fault, but keep the row
             result = no_submission_result(submission.student,
                                           f"the grader failed ({type(error).__name__}: "
@@ -106,25 +108,42 @@ def is_done(out: Path, submission: Submission) -> bool:
 
 def run_batch(submissions: list[Submission], out: Path, jobs: int, force: bool,
               limits: Limits | None = None,
-              progress: Callable[[Submission, dict | None], None] | None = None) -> list[dict]:
-    """Grade every submission not already done; return all records, sorted."""
+              progress: Callable[[Submission, dict | None], None] | None = None,
+              warm: bool = True) -> list[dict]:
+    """Grade every submission not already done; return all records, sorted.
+
+    With ``warm`` (the default) each job has a warm probe server that forks
+    one child per run; without it every run starts a fresh interpreter.
+    """
     limits = limits or Limits()
     out.mkdir(parents=True, exist_ok=True)
     todo = [s for s in submissions if force or not is_done(out, s)]
     for submission in submissions:
         if submission not in todo and progress:
             progress(submission, None)
-    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
-        futures = {pool.submit(grade_one, s, limits): s for s in todo}
-        for future in as_completed(futures):
-            record = future.result()
-            write_student(out, record)
-            if progress:
-                progress(futures[future], record)
+    if todo:
+        _grade_all(todo, out, jobs, limits, progress, warm)
     records = [read_record(out, s.student) for s in submissions]
-    missing = [s.student for s, r in zip(submissions, records) if r is None]
+    missing = [s.student for s, r in zip(submissions, records, strict=True) if r is None]
     if missing:  # cannot happen unless the folder is changed under us; say so loudly
         print(f"astar-kit: no record for {', '.join(missing)}", file=sys.stderr)
     records = [r for r in records if r is not None]
     atomic_write(out / "grades.csv", grades_csv(records))
     return sorted(records, key=lambda r: r["student"])
+
+
+def _grade_all(todo, out: Path, jobs: int, limits: Limits, progress, warm: bool) -> None:
+    jobs = max(1, min(jobs, len(todo)))
+    servers = ServerPool(jobs) if warm else None
+    runner = servers.run if servers else run_request
+    try:
+        with ThreadPoolExecutor(max_workers=jobs) as pool:
+            futures = {pool.submit(grade_one, s, limits, runner): s for s in todo}
+            for future in as_completed(futures):
+                record = future.result()
+                write_student(out, record)
+                if progress:
+                    progress(futures[future], record)
+    finally:
+        if servers:
+            servers.close()

@@ -8,6 +8,7 @@ canonical versions, and no process holds a canonical twin of its stub.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from autograder.sandbox.limits import Limits
@@ -17,6 +18,7 @@ from autograder.sandbox.workdir import resource_path
 from .rubric import GROUPS, Test, all_tests, cases_of
 from .verdict import Verdict, failed
 
+Runner = Callable[[bytes, dict, Limits], RunOutcome]
 CANONICAL = ("is_free", "distance", "get_neighbors")
 STUDENT_STUBS = {
     "is_free": ("is_free",), "distance": ("distance",), "get_neighbors": ("get_neighbors",),
@@ -72,8 +74,13 @@ def canonical_sources(exclude: tuple[str, ...]) -> dict[str, str]:
 
 
 def grade_source(student: str, source: bytes, limits: Limits | None = None,
-                 tests: tuple[Test, ...] | None = None) -> SubmissionResult:
-    """Grade the bytes of a ``P1_astar.py``; never raises for what the file does."""
+                 tests: tuple[Test, ...] | None = None,
+                 runner: Runner = run_request) -> SubmissionResult:
+    """Grade the bytes of a ``P1_astar.py``; never raises for what the file does.
+
+    ``runner(source, request, limits) -> RunOutcome`` runs the probe: a fresh
+    interpreter per run by default, or a warm server pool's ``run``.
+    """
     limits = limits or Limits()
     tests = tests or all_tests()
     outcomes: dict[str, RunOutcome] = {}
@@ -84,7 +91,7 @@ def grade_source(student: str, source: bytes, limits: Limits | None = None,
         request = {"student_stubs": list(STUDENT_STUBS[group]),
                    "canonical": canonical_sources(STUDENT_STUBS[group]),
                    "cases": [case.request() for case in cases]}
-        outcome = run_request(source, request, limits)
+        outcome = runner(source, request, limits)
         outcomes[group] = outcome
         if outcome.load_error:
             break  # loading fails the same way for every group

@@ -64,7 +64,7 @@ def check_path(problem: Problem, raw, optimal: float | None) -> Verdict:
             "snapped value (float drift, or a state that is not free).",
             path_problem="off_grid", state=list(off_grid))
     cost = 0.0
-    for a, b in zip(path, path[1:]):
+    for a, b in zip(path, path[1:], strict=False):
         step = next((c for n, c in problem.neighbors(a) if n == b), None)
         if step is None:
             return failed(

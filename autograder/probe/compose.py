@@ -81,7 +81,8 @@ def graded_class(
     """
     namespace = {}
     for klass in reversed(student.__mro__[:-1]):
-        namespace.update({k: v for k, v in vars(klass).items() if k not in ("__dict__", "__weakref__")})
+        namespace.update({k: v for k, v in vars(klass).items()
+                          if k not in ("__dict__", "__weakref__")})
     for name in GIVEN_METHODS:
         namespace[name] = vars(given)[name]
     namespace.update(canonical)

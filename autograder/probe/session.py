@@ -14,6 +14,8 @@ import matplotlib  # noqa: E402 - the backend must be chosen first
 
 matplotlib.use("Agg")
 
+from autograder.sandbox.limits import Limits, apply_limits  # noqa: E402
+
 from . import encode  # noqa: E402
 from .cases import run_case  # noqa: E402
 from .compose import (  # noqa: E402
@@ -53,33 +55,20 @@ def load_module(name: str, path: str) -> types.ModuleType:
 
 
 def main(argv: list[str]) -> None:
-    """Serve one request; always end the process with os._exit."""
-    channel = Channel(int(argv[0]))
+    """Entry of a fresh interpreter: the request comes on stdin."""
     request = json.loads(sys.stdin.read())
     sys.stdin = open(os.devnull)
+    serve(request, int(argv[0]))
+
+
+def serve(request: dict, channel_fd: int) -> None:
+    """Serve one request in this process; always end it with os._exit."""
+    apply_limits(Limits(**request["limits"]))
+    channel = Channel(channel_fd)
     sys.path.insert(0, request["workdir"])
     given = load_module("astar_kit_given", request["given"])
     canonical = canonical_functions(request["canonical"])
-    try:
-        module = load_module("P1_astar", request["submission"])
-        cls = student_class(module)
-    except SystemExit as error:
-        channel.send({"event": "load_error", "kind": "crashed",
-                      "error": {"type": "SystemExit", "message": f"exit code {error.code!r}"}})
-        os._exit(0)
-    except SyntaxError as error:
-        channel.send({"event": "load_error", "kind": "syntax_error",
-                      "error": {"type": type(error).__name__,
-                                "message": f"line {error.lineno}: {error.msg}"}})
-        os._exit(0)
-    except MissingPart as error:
-        channel.send({"event": "load_error", "kind": "missing_class",
-                      "error": {"type": "MissingPart", "message": str(error)}})
-        os._exit(0)
-    except BaseException as error:  # noqa: BLE001 - any failure at import is reported
-        channel.send({"event": "load_error", "kind": "import_error",
-                      "error": encode.exception(error)})
-        os._exit(0)
+    cls = _load_submission(channel, request["submission"])
     channel.send({"event": "loaded"})
     stubs = tuple(request["student_stubs"])
 
@@ -88,16 +77,40 @@ def main(argv: list[str]) -> None:
 
     for case in request["cases"]:
         channel.send({"event": "case_start", "id": case["id"]})
-        try:
-            observation = run_case(case, build, given.DetOccupancyGrid2D)
-        except MissingPart as error:
-            observation = {"missing": str(error)}
-        except SystemExit as error:
-            observation = {"exited": f"SystemExit({error.code!r})"}
-        try:
-            channel.send({"event": "case_result", "id": case["id"], "obs": observation})
-        except (TypeError, ValueError) as error:
-            channel.send({"event": "case_result", "id": case["id"],
-                          "obs": {"unencodable_observation": str(error)[:200]}})
+        _send_result(channel, case["id"], _observe(case, build, given.DetOccupancyGrid2D))
     channel.send({"event": "done"})
     os._exit(0)
+
+
+def _load_submission(channel: Channel, path: str) -> type:
+    """Import the submission and return its AStar, or report and exit."""
+    try:
+        return student_class(load_module("P1_astar", path))
+    except SystemExit as error:
+        kind, detail = "crashed", {"type": "SystemExit", "message": f"exit code {error.code!r}"}
+    except SyntaxError as error:
+        kind, detail = "syntax_error", {"type": type(error).__name__,
+                                        "message": f"line {error.lineno}: {error.msg}"}
+    except MissingPart as error:
+        kind, detail = "missing_class", {"type": "MissingPart", "message": str(error)}
+    except BaseException as error:  # noqa: BLE001 - any failure at import is reported
+        kind, detail = "import_error", encode.exception(error)
+    channel.send({"event": "load_error", "kind": kind, "error": detail})
+    os._exit(0)
+
+
+def _observe(case: dict, build, occupancy_class) -> dict:
+    try:
+        return run_case(case, build, occupancy_class)
+    except MissingPart as error:
+        return {"missing": str(error)}
+    except SystemExit as error:
+        return {"exited": f"SystemExit({error.code!r})"}
+
+
+def _send_result(channel: Channel, case_id: str, observation: dict) -> None:
+    try:
+        channel.send({"event": "case_result", "id": case_id, "obs": observation})
+    except (TypeError, ValueError) as error:
+        channel.send({"event": "case_result", "id": case_id,
+                      "obs": {"unencodable_observation": str(error)[:200]}})

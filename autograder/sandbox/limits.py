@@ -2,9 +2,8 @@
 
 from __future__ import annotations
 
-import os
 import resource
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 
 @dataclass(frozen=True)
@@ -45,8 +44,7 @@ class Limits:
 
 
 def apply_limits(limits: Limits) -> None:
-    """Set the rlimits of the calling process (run in the child before exec)."""
-    os.setsid()
+    """Set the rlimits of the calling process (the probe, before student code)."""
     pairs = {
         resource.RLIMIT_CPU: limits.cpu_seconds,
         resource.RLIMIT_AS: limits.memory_bytes,
@@ -56,3 +54,8 @@ def apply_limits(limits: Limits) -> None:
     }
     for which, value in pairs.items():
         resource.setrlimit(which, (value, value))
+
+
+def limits_to_dict(limits: Limits) -> dict:
+    """Limits as plain data, to travel inside a request."""
+    return asdict(limits)

@@ -3,7 +3,9 @@
 A request lists cases. One process serves them in order; when a case
 exceeds its budget or the process dies, the process group is killed, that
 case is marked, and a fresh process takes the remaining cases. So a hanging
-case costs its own points and the others still run.
+case costs its own points and the others still run. Only the observation
+channel carries results; what the process prints is kept (capped) for the
+instructor and never read as a result.
 """
 
 from __future__ import annotations
@@ -12,15 +14,16 @@ import json
 import os
 import selectors
 import signal
-import subprocess
-import sys
-import threading
 import time
-from dataclasses import dataclass, field
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
-from .limits import Limits, apply_limits
+from .limits import Limits, limits_to_dict
+from .spawn import Child, spawn_interpreter
 from .workdir import GIVEN, SUBMISSION, make_workdir, remove_workdir
+
+Spawner = Callable[[Path, dict], Child]
 
 
 @dataclass
@@ -45,8 +48,16 @@ class RunOutcome:
     failures: dict[str, dict] = field(default_factory=dict)
     output: str = ""
 
+    def to_dict(self) -> dict:
+        return asdict(self)
 
-def run_request(submission: bytes, request: dict, limits: Limits) -> RunOutcome:
+    @classmethod
+    def from_dict(cls, data: dict) -> RunOutcome:
+        return cls(**data)
+
+
+def run_request(submission: bytes, request: dict, limits: Limits,
+                spawner: Spawner = spawn_interpreter) -> RunOutcome:
     """Serve every case of ``request`` on ``submission``; never raises for
     anything the submission does."""
     outcome = RunOutcome()
@@ -58,145 +69,97 @@ def run_request(submission: bytes, request: dict, limits: Limits) -> RunOutcome:
                 outcome.failures[case["id"]] = {
                     "kind": "not_run", "detail": "the submission's time budget ran out"}
             break
-        served = _serve(submission, {**request, "cases": pending}, limits, outcome, deadline)
+        served = _serve(submission, {**request, "cases": pending}, limits, outcome, deadline,
+                        spawner)
         pending = pending[served:]
     return outcome
 
 
 def _serve(submission: bytes, request: dict, limits: Limits, outcome: RunOutcome,
-           deadline: float) -> int:
+           deadline: float, spawner: Spawner) -> int:
     """Run one process on the request's cases; return how many it settled."""
     workdir = make_workdir(submission)
-    read_fd, write_fd = os.pipe()
+    payload = {**request, "workdir": str(workdir), "submission": str(workdir / SUBMISSION),
+               "given": str(workdir / GIVEN), "limits": limits_to_dict(limits)}
+    child = spawner(workdir, payload)
+    collector = _Collector(child, limits.output_bytes)
     try:
-        process = _start(workdir, write_fd, limits)
-        os.close(write_fd)
-        output = _OutputSink(process, limits.output_bytes)
-        try:
-            _send_request(process, request, workdir)
-            return _collect(process, read_fd, request["cases"], limits, outcome, deadline)
-        finally:
-            _kill_group(process)
-            process.wait()
-            outcome.output += output.text()
+        return collector.collect(request["cases"], limits, outcome, deadline)
     finally:
-        os.close(read_fd)
+        child.kill()
+        child.wait()
+        outcome.output += collector.output()
+        child.close()
         remove_workdir(workdir)
 
 
-def _start(workdir: Path, channel_fd: int, limits: Limits) -> subprocess.Popen:
-    env = {
-        "PATH": os.environ.get("PATH", "/usr/bin:/bin"),
-        "HOME": str(workdir),
-        "MPLBACKEND": "Agg",
-        "MPLCONFIGDIR": str(workdir / ".matplotlib"),
-        "OPENBLAS_NUM_THREADS": "1",
-        "OMP_NUM_THREADS": "1",
-        "MKL_NUM_THREADS": "1",
-        "PYTHONHASHSEED": "0",
-        "PYTHONDONTWRITEBYTECODE": "1",
-    }
-    return subprocess.Popen(
-        [sys.executable, "-I", "-m", "autograder.probe", str(channel_fd)],
-        cwd=workdir, env=env, pass_fds=(channel_fd,),
-        stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-        preexec_fn=lambda: apply_limits(limits),
-    )
-
-
-def _send_request(process: subprocess.Popen, request: dict, workdir: Path) -> None:
-    payload = {**request, "workdir": str(workdir), "submission": str(workdir / SUBMISSION),
-               "given": str(workdir / GIVEN)}
-    try:
-        process.stdin.write(json.dumps(payload).encode())
-        process.stdin.close()
-    except (BrokenPipeError, OSError):
-        pass  # the process died at start; _collect reports it
-
-
-def _collect(process, read_fd: int, cases: list[dict], limits: Limits,
-             outcome: RunOutcome, deadline: float) -> int:
-    """Read events until the process is done, dies or overruns; return the
-    number of cases settled (observed or failed)."""
-    reader = _LineReader(read_fd)
-    settled = 0
-    current = None
-    budget_end = min(time.monotonic() + limits.load_seconds, deadline)
-    loaded = False
-    while True:
-        event = reader.next_event(budget_end)
-        if event is _TIMEOUT or event is _CLOSED:
-            kind = "timeout" if event is _TIMEOUT else "crashed"
-            detail = _failure_detail(kind, process, budget_end, deadline)
-            if not loaded:
-                outcome.load_error = {"kind": kind, "error": {"type": kind, "message": detail}}
-                return len(cases)
-            if current is None:
-                return settled
-            outcome.failures[current] = {"kind": kind, "detail": detail}
-            return settled + 1
-        name = event.get("event")
-        if name == "loaded":
-            loaded = True
-        elif name == "load_error":
-            outcome.load_error = {"kind": event.get("kind"), "error": event.get("error")}
-            return len(cases)
-        elif name == "case_start":
-            current = event.get("id")
-            budget = cases[settled].get("budget", limits.case_seconds)
-            budget_end = min(time.monotonic() + budget, deadline)
-        elif name == "case_result" and event.get("id") == cases[settled]["id"]:
-            outcome.observations[event["id"]] = event.get("obs")
-            settled += 1
-            current = None
-        elif name == "done":
-            return settled
-
-
-def _failure_detail(kind: str, process, budget_end: float, deadline: float) -> str:
-    if kind == "timeout":
-        which = "the submission's" if budget_end >= deadline else "its"
-        return f"stopped after exceeding {which} time budget"
-    code = process.poll()
-    if code is None:
-        _kill_group(process)
-        code = process.wait()
-    if code < 0:
-        return f"the process was killed by signal {signal.Signals(-code).name}"
-    return f"the process exited with code {code}"
-
-
-def _kill_group(process: subprocess.Popen) -> None:
-    try:
-        os.killpg(process.pid, signal.SIGKILL)
-    except (ProcessLookupError, PermissionError):
-        pass
-
-
-_TIMEOUT = object()
-_CLOSED = object()
-
-
-class _LineReader:
-    """Reads JSON lines from the channel with a deadline per event."""
+class _Collector:
+    """Reads the channel (JSON lines) and the output pipe of one child."""
 
     MAX_LINE = 64 * 1024 * 1024
 
-    def __init__(self, fd: int):
-        self.fd = fd
+    def __init__(self, child: Child, keep: int):
+        self.child = child
+        self.keep = keep
         self.buffer = b""
+        self.printed = bytearray()
         self.selector = selectors.DefaultSelector()
-        self.selector.register(fd, selectors.EVENT_READ)
+        self.selector.register(child.channel_fd, selectors.EVENT_READ, "channel")
+        self.selector.register(child.output_fd, selectors.EVENT_READ, "output")
+
+    def output(self) -> str:
+        return self.printed.decode(errors="replace")
+
+    def collect(self, cases: list[dict], limits: Limits, outcome: RunOutcome,
+                deadline: float) -> int:
+        """Read events until done, death or overrun; return the cases settled."""
+        settled, current, loaded = 0, None, False
+        budget_end = min(time.monotonic() + limits.load_seconds, deadline)
+        while True:
+            event = self.next_event(budget_end)
+            if event in (_TIMEOUT, _CLOSED):
+                kind = "timeout" if event is _TIMEOUT else "crashed"
+                detail = self.failure_detail(kind, budget_end >= deadline)
+                if not loaded:
+                    outcome.load_error = {"kind": kind, "error": {"type": kind,
+                                                                  "message": detail}}
+                    return len(cases)
+                if current is None:
+                    return settled
+                outcome.failures[current] = {"kind": kind, "detail": detail}
+                return settled + 1
+            name = event.get("event")
+            if name == "loaded":
+                loaded = True
+            elif name == "load_error":
+                outcome.load_error = {"kind": event.get("kind"), "error": event.get("error")}
+                return len(cases)
+            elif name == "case_start" and settled < len(cases):
+                current = cases[settled]["id"]
+                budget = cases[settled].get("budget", limits.case_seconds)
+                budget_end = min(time.monotonic() + budget, deadline)
+            elif name == "case_result" and current and event.get("id") == current:
+                outcome.observations[current] = event.get("obs")
+                settled, current = settled + 1, None
+            elif name == "done":
+                return settled
 
     def next_event(self, until: float):
         while b"\n" not in self.buffer:
             remaining = until - time.monotonic()
-            if remaining <= 0 or not self.selector.select(remaining):
+            if remaining <= 0:
                 return _TIMEOUT
-            chunk = os.read(self.fd, 1 << 16)
-            if not chunk:
-                return _CLOSED
-            self.buffer += chunk
+            ready = self.selector.select(remaining)
+            if not ready:
+                return _TIMEOUT
+            for key, _ in ready:
+                chunk = os.read(key.fd, 1 << 16)
+                if key.data == "output":
+                    self._keep_output(key.fd, chunk)
+                elif not chunk:
+                    return _CLOSED
+                else:
+                    self.buffer += chunk
             if len(self.buffer) > self.MAX_LINE:
                 return _CLOSED
         line, self.buffer = self.buffer.split(b"\n", 1)
@@ -206,23 +169,24 @@ class _LineReader:
             return {"event": "garbled"}
         return event if isinstance(event, dict) else {"event": "garbled"}
 
+    def _keep_output(self, fd: int, chunk: bytes) -> None:
+        if not chunk:
+            self.selector.unregister(fd)
+            return
+        room = self.keep - len(self.printed)
+        if room > 0:
+            self.printed += chunk[:room]
 
-class _OutputSink:
-    """Drains the process's stdout so it never blocks; keeps the first bytes."""
+    def failure_detail(self, kind: str, whole_budget: bool) -> str:
+        if kind == "timeout":
+            which = "the submission's" if whole_budget else "its"
+            return f"stopped after exceeding {which} time budget"
+        self.child.kill()
+        code = self.child.wait()
+        if code < 0:
+            return f"the process was killed by signal {signal.Signals(-code).name}"
+        return f"the process exited with code {code}"
 
-    def __init__(self, process: subprocess.Popen, keep: int):
-        self.keep = keep
-        self.data = bytearray()
-        self.thread = threading.Thread(target=self._drain, args=(process.stdout,), daemon=True)
-        self.thread.start()
 
-    def _drain(self, stream) -> None:
-        fd = stream.fileno()
-        for chunk in iter(lambda: os.read(fd, 1 << 16), b""):
-            room = self.keep - len(self.data)
-            if room > 0:
-                self.data += chunk[:room]
-
-    def text(self) -> str:
-        self.thread.join(timeout=5)
-        return self.data.decode(errors="replace")
+_TIMEOUT = object()
+_CLOSED = object()

@@ -38,7 +38,7 @@ def _case(name: str, pairs) -> Case:
 def _values(observation, pairs) -> tuple[list, list[str]]:
     """The returned numbers (None where unusable) and the problems seen."""
     values, problems = [], []
-    for (a, b), result in zip(pairs, observation["results"]):
+    for (a, b), result in zip(pairs, observation["results"], strict=True):
         if "raised" in result:
             problems.append(raised_message("distance", [a, b], result["raised"]))
             values.append(None)
@@ -63,7 +63,7 @@ def _check_fixed(observations):
     pairs = [(a, b) for a, b, _ in FIXED_PAIRS]
     values, problems = _values(observation, pairs)
     wrong = []
-    for (a, b, expected), value in zip(FIXED_PAIRS, values):
+    for (a, b, expected), value in zip(FIXED_PAIRS, values, strict=True):
         if value is not None and not _close(value, expected):
             wrong.append({"a": list(a), "b": list(b), "value": value, "expected": expected})
             problems.append(f"`distance({fmt_state(a)}, {fmt_state(b)})` returned "
@@ -84,7 +84,7 @@ def _check_symmetric(observations):
     there, problems = _values(forward, pairs)
     back, more = _values(backward, [(b, a) for a, b in pairs])
     problems += more
-    for (a, b), x, y in zip(pairs, there, back):
+    for (a, b), x, y in zip(pairs, there, back, strict=True):
         if x is not None and y is not None and not _close(x, y):
             problems.append(f"`distance({fmt_state(a)}, {fmt_state(b)})` = {x:.10g} but "
                             f"`distance({fmt_state(b)}, {fmt_state(a)})` = {y:.10g}")
@@ -100,7 +100,7 @@ def _check_zero(observations):
         return blocked
     pairs = [(x, x) for x in EQUAL_STATES]
     values, problems = _values(observation, pairs)
-    for (a, _), value in zip(pairs, values):
+    for (a, _), value in zip(pairs, values, strict=True):
         if value is not None and value != 0:
             problems.append(f"`distance({fmt_state(a)}, {fmt_state(a)})` returned {value:.10g}")
     if problems:

@@ -28,7 +28,7 @@ def _points_test(name: str, points: float, states: tuple, expected: bool, summar
         if blocked:
             return blocked
         wrong = []
-        for state, result in zip(states, observation["results"]):
+        for state, result in zip(states, observation["results"], strict=True):
             if "raised" in result:
                 wrong.append(raised_message("is_free", [state], result["raised"]))
             elif result.get("value") is not expected:

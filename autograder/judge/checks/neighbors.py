@@ -36,7 +36,7 @@ def _case(name: str, world, states) -> Case:
 
 def _returned(observation, states):
     """Yield (x, returned states or None, problem or None) for each call."""
-    for x, result in zip(states, observation["results"]):
+    for x, result in zip(states, observation["results"], strict=True):
         if "raised" in result:
             yield x, None, raised_message("get_neighbors", [x], result["raised"])
             continue

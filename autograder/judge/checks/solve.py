@@ -190,8 +190,8 @@ def _check_unreachable(observations):
 
 
 def _check_goal_blocked(observations):
-    for observation, what in zip(observations, ("The goal lies inside an obstacle",
-                                                "The goal lies outside the bounds")):
+    whats = ("The goal lies inside an obstacle", "The goal lies outside the bounds")
+    for observation, what in zip(observations, whats, strict=True):
         verdict = _judge_no_path(observation, what)
         if verdict:
             return verdict

@@ -1,0 +1,115 @@
+"""Warm probe servers for the judge: one per concurrent grading job.
+
+``ServerPool.run`` has the signature of ``runner.run_request``: it hands the
+request to an idle server and waits for its answer. A server that dies (a
+child may try to kill it) is replaced, and the request it was serving is
+reported as crashed: nothing is lost and nothing hangs.
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+import os
+import queue
+import select
+import subprocess
+import sys
+import tempfile
+import time
+
+from .limits import Limits, limits_to_dict
+from .runner import RunOutcome
+from .spawn import CHILD_ENV
+
+GRACE_SECONDS = 30.0
+
+
+class ProbeServer:
+    """One warm server process and its control pipes."""
+
+    def __init__(self):
+        self.config_dir = tempfile.mkdtemp(prefix="astar-mpl-")
+        env = {"PATH": "/usr/bin:/bin", "HOME": self.config_dir,
+               "MPLCONFIGDIR": self.config_dir, **CHILD_ENV}
+        self.process = subprocess.Popen(
+            [sys.executable, "-I", "-m", "autograder.sandbox.server"],
+            stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env, start_new_session=True)
+
+    def run(self, submission: bytes, request: dict, limits: Limits) -> RunOutcome:
+        """Serve one request; a dead or stuck server yields a crashed outcome."""
+        message = {"submission": base64.b64encode(submission).decode(), "request": request,
+                   "limits": limits_to_dict(limits)}
+        try:
+            self.process.stdin.write(json.dumps(message).encode() + b"\n")
+            self.process.stdin.flush()
+            line = self._read_line(time.monotonic() + limits.run_seconds + GRACE_SECONDS)
+        except OSError:
+            line = b""
+        if not line:
+            return _crashed(request, "the process serving this run died or stopped "
+                                     "answering (it was replaced)")
+        return RunOutcome.from_dict(json.loads(line))
+
+    def _read_line(self, deadline: float) -> bytes:
+        stream = self.process.stdout
+        while True:
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                return b""
+            ready, _, _ = select.select([stream], [], [], remaining)
+            if ready:
+                return stream.readline()
+
+    @property
+    def alive(self) -> bool:
+        return self.process.poll() is None
+
+    def close(self) -> None:
+        if self.alive:
+            self.process.stdin.close()
+            try:
+                self.process.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                os.killpg(self.process.pid, 9)
+                self.process.wait()
+        for stream in (self.process.stdin, self.process.stdout):
+            try:
+                stream.close()
+            except OSError:
+                pass
+
+
+def _crashed(request: dict, detail: str) -> RunOutcome:
+    failures = {case["id"]: {"kind": "crashed", "detail": detail} for case in request["cases"]}
+    return RunOutcome(failures=failures)
+
+
+class ServerPool:
+    """A fixed number of warm servers shared by grading threads."""
+
+    def __init__(self, size: int):
+        self.idle: queue.Queue[ProbeServer] = queue.Queue()
+        for _ in range(max(1, size)):
+            self.idle.put(ProbeServer())
+
+    def run(self, submission: bytes, request: dict, limits: Limits) -> RunOutcome:
+        server = self.idle.get()
+        try:
+            outcome = server.run(submission, request, limits)
+        finally:
+            if not server.alive:
+                server.close()
+                server = ProbeServer()
+            self.idle.put(server)
+        return outcome
+
+    def close(self) -> None:
+        while not self.idle.empty():
+            self.idle.get().close()
+
+    def __enter__(self) -> ServerPool:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()

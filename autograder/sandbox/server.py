@@ -1,0 +1,53 @@
+"""The warm probe server: ``python -I -m autograder.sandbox.server``.
+
+It imports numpy, matplotlib and the probe once, then serves requests read
+as JSON lines on stdin, answering each with a JSON line on stdout. For each
+run it forks a child (see ``spawn.spawn_fork``), so isolation costs a fork,
+not an interpreter start. The server itself never runs student code and
+holds nothing of the judge: it never imports ``autograder.judge``, the oracle
+or the reference, so a forked child inherits none of them.
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+import os
+import sys
+
+
+def _preload() -> None:
+    """Import what every probe needs, before the first fork."""
+    os.environ.setdefault("MPLBACKEND", "Agg")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot  # noqa: F401
+    import numpy  # noqa: F401
+
+    import autograder.probe.session  # noqa: F401
+
+
+def main() -> None:
+    """Serve until stdin closes."""
+    _preload()
+    from .limits import Limits
+    from .runner import run_request
+    from .spawn import spawn_fork
+
+    control_in = os.fdopen(os.dup(0), "rb")
+    control_out = os.fdopen(os.dup(1), "wb")
+    # Children get their own stdin/stdout; keep the control pipes off 0 and 1.
+    devnull = os.open(os.devnull, os.O_RDWR)
+    os.dup2(devnull, 0)
+    os.dup2(devnull, 1)
+    for line in control_in:
+        message = json.loads(line)
+        outcome = run_request(base64.b64decode(message["submission"]), message["request"],
+                              Limits(**message["limits"]), spawner=spawn_fork)
+        control_out.write(json.dumps(outcome.to_dict()).encode() + b"\n")
+        control_out.flush()
+
+
+if __name__ == "__main__":
+    sys.exit(main())

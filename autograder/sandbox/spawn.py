@@ -1,0 +1,145 @@
+"""Two ways to start a probe process for one run.
+
+``spawn_interpreter`` starts a fresh Python (``python -I -m autograder.probe``):
+simple and independent, but each run pays for the interpreter and numpy.
+``spawn_fork`` forks the current process, which must be the warm probe
+server (numpy, matplotlib and the probe already imported, no thread
+running): isolation then costs a fork. Either way the child gets a new
+session (so the whole group can be killed), a fresh working directory, the
+observation channel and an output pipe, and applies its own rlimits before
+any student code runs.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+CHILD_ENV = {
+    "MPLBACKEND": "Agg",
+    "OPENBLAS_NUM_THREADS": "1",
+    "OMP_NUM_THREADS": "1",
+    "MKL_NUM_THREADS": "1",
+    "PYTHONHASHSEED": "0",
+    "PYTHONDONTWRITEBYTECODE": "1",
+}
+
+
+class Child:
+    """A running probe: its pid and the read ends of its two pipes."""
+
+    def __init__(self, pid: int, channel_fd: int, output_fd: int):
+        self.pid = pid
+        self.channel_fd = channel_fd
+        self.output_fd = output_fd
+        self.returncode: int | None = None
+
+    def poll(self) -> int | None:
+        """The exit code (negative: killed by that signal), or None if running."""
+        if self.returncode is None:
+            pid, status = os.waitpid(self.pid, os.WNOHANG)
+            if pid:
+                self.returncode = os.waitstatus_to_exitcode(status)
+        return self.returncode
+
+    def wait(self) -> int:
+        """Reap the process and return its exit code."""
+        if self.returncode is None:
+            _, status = os.waitpid(self.pid, 0)
+            self.returncode = os.waitstatus_to_exitcode(status)
+        return self.returncode
+
+    def kill(self) -> None:
+        """Kill the child's whole process group (it is a session leader)."""
+        try:
+            os.killpg(self.pid, 9)
+        except (ProcessLookupError, PermissionError):
+            pass
+
+    def close(self) -> None:
+        for fd in (self.channel_fd, self.output_fd):
+            try:
+                os.close(fd)
+            except OSError:
+                pass
+
+
+def child_env(workdir: Path) -> dict[str, str]:
+    """The whole environment of a probe: nothing of the grader's leaks in."""
+    return {"PATH": "/usr/bin:/bin", "HOME": str(workdir),
+            "MPLCONFIGDIR": str(workdir / ".matplotlib"), **CHILD_ENV}
+
+
+def spawn_interpreter(workdir: Path, request: dict) -> Child:
+    """Start ``python -I -m autograder.probe`` on ``request``."""
+    channel_r, channel_w = os.pipe()
+    process = subprocess.Popen(
+        [sys.executable, "-I", "-m", "autograder.probe", str(channel_w)],
+        cwd=workdir, env=child_env(workdir), pass_fds=(channel_w,),
+        stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+        start_new_session=True,
+    )
+    os.close(channel_w)
+    try:
+        process.stdin.write(json.dumps(request).encode())
+        process.stdin.close()
+    except OSError:
+        pass  # it died at once; the collector reports it
+    return _PopenChild(process, channel_r)
+
+
+class _PopenChild(Child):
+    """A Child started by subprocess, which also reaps it."""
+
+    def __init__(self, process: subprocess.Popen, channel_fd: int):
+        super().__init__(process.pid, channel_fd, process.stdout.fileno())
+        self.process = process
+
+    def poll(self) -> int | None:
+        self.returncode = self.process.poll()
+        return self.returncode
+
+    def wait(self) -> int:
+        self.returncode = self.process.wait()
+        return self.returncode
+
+    def close(self) -> None:
+        os.close(self.channel_fd)
+        self.process.stdout.close()
+
+
+def spawn_fork(workdir: Path, request: dict) -> Child:
+    """Fork this (warm, single-threaded) process into a probe for ``request``."""
+    channel_r, channel_w = os.pipe()
+    output_r, output_w = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: never returns
+        try:
+            _become_probe(workdir, request, channel_w, output_w)
+        finally:
+            os._exit(70)
+    os.close(channel_w)
+    os.close(output_w)
+    return Child(pid, channel_r, output_r)
+
+
+def _become_probe(workdir: Path, request: dict, channel_w: int, output_w: int) -> None:
+    os.setsid()
+    devnull = os.open(os.devnull, os.O_RDONLY)
+    os.dup2(devnull, 0)
+    os.dup2(output_w, 1)
+    os.dup2(output_w, 2)
+    os.closerange(3, channel_w)
+    os.closerange(channel_w + 1, 1 << 16)
+    os.chdir(workdir)
+    os.environ.clear()
+    os.environ.update(child_env(workdir))
+    sys.stdout = open(1, "w", buffering=1, closefd=False)
+    sys.stderr = open(2, "w", buffering=1, closefd=False)
+    sys.stdin = open(0, closefd=False)
+    from autograder.probe.session import serve
+
+    serve(request, channel_w)
