@@ -1,7 +1,7 @@
 """Problem 1: A* motion planning on a grid (AA274A HW2 interface).
 
-Fill in the four methods marked TODO: ``is_free``, ``distance``,
-``get_neighbors`` and ``solve``. Everything else is given; read it, because
+Implement the four methods that raise NotImplementedError: ``is_free``,
+``distance``, ``get_neighbors`` and ``solve``. Everything else is given; read it, because
 ``solve`` relies on it (``find_best_est_cost_through`` and
 ``reconstruct_path`` in particular).
 """

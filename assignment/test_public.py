@@ -1,0 +1,120 @@
+"""Public checks for Problem 1 (A* motion planning).
+
+Run them from this folder with::
+
+    pytest
+
+They are a small sample of what is graded, meant to catch the common slips
+early. Passing them does not mean your planner is right: the graded checks
+are more numerous and are not shown here.
+"""
+
+import math
+from itertools import pairwise
+
+import pytest
+from P1_astar import AStar, DetOccupancyGrid2D
+
+# The simple environment of the handout (also the first one of sim_astar.ipynb).
+WIDTH, HEIGHT = 10, 10
+OBSTACLES = [((6, 7), (8, 8)), ((2, 2), (4, 3)), ((2, 5), (4, 7)), ((6, 3), (8, 5))]
+X_INIT, X_GOAL = (1, 9), (9, 1)
+LO, HI = (0, 0), (10, 10)
+
+# The shortest 8-connected path here takes 4 diagonal steps and 8 straight
+# ones: the straight diagonal x + y = 10 is blocked twice, and every cheaper
+# combination of steps runs into an obstacle.
+OPTIMAL_COST = 8 + 4 * math.sqrt(2)
+
+
+def planner(obstacles=OBSTACLES, x_init=X_INIT, x_goal=X_GOAL, resolution=1):
+    """Return an AStar problem on the handout's 10 x 10 world."""
+    occupancy = DetOccupancyGrid2D(WIDTH, HEIGHT, obstacles)
+    # The given constructor computes the first f score with self.distance.
+    return call("AStar(...), which calls distance(),", AStar,
+                LO, HI, x_init, x_goal, occupancy, resolution)
+
+
+def call(what, function, *args):
+    """Call ``function``; turn a stub that is still empty into a clear failure."""
+    try:
+        return function(*args)
+    except NotImplementedError as error:
+        missing = error
+    # Failing outside the except block keeps the report to this one message.
+    pytest.fail(f"{what} reached a stub you have not written yet: {missing}", pytrace=False)
+
+
+@pytest.mark.parametrize(
+    ("x1", "x2", "expected"),
+    [((1, 2), (4, 6), 5.0), ((0.5, 0.5), (1.5, 1.5), math.sqrt(2))],
+    ids=["3-4-5 triangle", "one diagonal step"],
+)
+def test_distance_is_euclidean(x1, x2, expected):
+    got = call("distance", planner().distance, x1, x2)
+    assert isinstance(got, (int, float)), (
+        f"distance({x1}, {x2}) should return a number, got {type(got).__name__} {got!r}"
+    )
+    assert math.isclose(got, expected, rel_tol=1e-9), (
+        f"distance({x1}, {x2}) should be the Euclidean (straight-line) distance "
+        f"{expected:.6f}, got {got!r}"
+    )
+
+
+def test_is_free_tells_open_space_from_an_obstacle():
+    astar = planner()
+    assert call("is_free", astar.is_free, (5, 5)), (
+        "is_free((5, 5)) should be True: (5, 5) is inside the bounds and between obstacles"
+    )
+    assert not call("is_free", astar.is_free, (3, 6)), (
+        "is_free((3, 6)) should be False: (3, 6) lies inside the obstacle ((2, 5), (4, 7))"
+    )
+
+
+def test_get_neighbors_in_open_space_are_the_8_surrounding_states():
+    astar = planner(obstacles=[], x_init=(1, 1), x_goal=(8, 8))
+    x = (4, 6)
+    got = call("get_neighbors", astar.get_neighbors, x)
+    expected = sorted((4 + dx, 6 + dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1) if dx or dy)
+    assert isinstance(got, list), f"get_neighbors should return a list, got {type(got).__name__}"
+    assert len(got) == len(set(map(tuple, got))), f"get_neighbors({x}) repeats a state: {got}"
+    assert sorted(map(tuple, got)) == expected, (
+        f"in a world with no obstacles, get_neighbors({x}) should return the 8 states one "
+        f"step away (straight or diagonal), {expected}, in any order; got {sorted(got)}"
+    )
+
+
+def test_solve_finds_an_optimal_path_in_the_simple_environment():
+    astar = planner()
+    found = call("solve", astar.solve)
+    assert found == True, (  # noqa: E712 - a numpy bool is fine too
+        f"solve() should return True: the goal {X_GOAL} is reachable; got {found!r}"
+    )
+    path = [tuple(x) for x in astar.path or []]
+    assert path, "solve() returned True but self.path is empty or None"
+    assert path[0] == X_INIT and path[-1] == X_GOAL, (
+        f"self.path should run from x_init {X_INIT} to x_goal {X_GOAL} inclusive; "
+        f"it runs from {path[0]} to {path[-1]}"
+    )
+    for a, b in pairwise(path):
+        step = (b[0] - a[0], b[1] - a[1])
+        assert step != (0, 0) and max(map(abs, step)) == pytest.approx(1), (
+            f"consecutive path states {a} -> {b} are not one grid step apart"
+        )
+    for x in path:
+        assert _outside_obstacles(x), f"the path passes through an obstacle at {x}"
+    cost = sum(math.dist(a, b) for a, b in pairwise(path))
+    assert math.isclose(cost, OPTIMAL_COST, rel_tol=1e-9), (
+        f"the path should be a shortest one, of length 8 + 4*sqrt(2) = {OPTIMAL_COST:.4f}; "
+        f"yours has length {cost:.4f} (a longer path usually means a wrong edge cost, "
+        f"heuristic, or open-set update)"
+    )
+
+
+def _outside_obstacles(x):
+    """Return True if ``x`` avoids every grown obstacle (computed here, not by is_free)."""
+    grow_x, grow_y = 0.01 * WIDTH, 0.01 * HEIGHT
+    return not any(
+        lo[0] - grow_x <= x[0] <= hi[0] + grow_x and lo[1] - grow_y <= x[1] <= hi[1] + grow_y
+        for lo, hi in OBSTACLES
+    )

@@ -1,0 +1,80 @@
+"""The public checks students run: pass on the reference, fail clearly otherwise."""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+ASSIGNMENT = REPO / "assignment"
+REFERENCE = REPO / "solutions" / "P1_astar.py"
+SUMMARY = re.compile(r"These were the (\d+) public checks only\. More checks, which you do "
+                     r"not see, run when your submission is graded\.")
+
+
+def public_checks(folder: Path) -> subprocess.CompletedProcess:
+    """Run plain ``pytest`` in ``folder`` as a student would, in a clean process."""
+    env = {key: value for key, value in os.environ.items() if not key.startswith("PYTEST_")}
+    env["MPLBACKEND"] = "Agg"
+    return subprocess.run([sys.executable, "-m", "pytest", "-p", "no:cacheprovider"],
+                          cwd=folder, env=env, capture_output=True, text=True, timeout=300)
+
+
+@pytest.fixture
+def release(tmp_path) -> Path:
+    """A private copy of the committed release."""
+    copy = tmp_path / "assignment"
+    shutil.copytree(ASSIGNMENT, copy, ignore=shutil.ignore_patterns("__pycache__", ".*"))
+    return copy
+
+
+def with_reference(release: Path, *edits: tuple[str, str]) -> Path:
+    """Put the reference P1_astar.py in ``release``, with textual ``edits`` applied."""
+    text = REFERENCE.read_text()
+    for old, new in edits:
+        assert old in text, f"the reference no longer contains {old!r}"
+        text = text.replace(old, new)
+    (release / "P1_astar.py").write_text(text)
+    return release
+
+
+def test_the_reference_passes_every_public_check(release):
+    result = public_checks(with_reference(release))
+    assert result.returncode == 0, result.stdout + result.stderr
+    passed = int(re.search(r"(\d+) passed", result.stdout).group(1))
+    summary = SUMMARY.search(result.stdout)
+    assert summary and int(summary.group(1)) == passed
+    assert "rootdir: " + str(release) in result.stdout, "assignment/ must be its own rootdir"
+
+
+def test_the_skeleton_fails_them_and_says_hidden_checks_remain(release):
+    result = public_checks(release)
+    assert result.returncode == 1
+    assert "reached a stub you have not written yet: distance not implemented" in result.stdout
+    assert SUMMARY.search(result.stdout)
+    # The last words before pytest's own counts are ours: public only, more at grading.
+    lines = [line for line in result.stdout.splitlines() if line.strip()]
+    assert SUMMARY.search(lines[-2]) and " failed" in lines[-1]
+    assert "all tests passed" not in result.stdout.lower()
+
+
+def test_classic_mistakes_fail_with_messages_that_explain(release):
+    # Two misconceptions in one run (each run costs an interpreter start):
+    # a Manhattan distance and a 4-connected neighbourhood.
+    result = public_checks(with_reference(
+        release,
+        ("return float(np.linalg.norm(np.asarray(x1, dtype=float) - np.asarray(x2, dtype=float)))",
+         "return float(abs(x1[0] - x2[0]) + abs(x1[1] - x2[1]))"),
+        ("if dx == 0 and dy == 0:", "if (dx == 0) == (dy == 0):"),
+    ))
+    assert result.returncode == 1
+    assert "should be the Euclidean (straight-line) distance 1.414214, got 2.0" in result.stdout
+    assert "should return the 8 states one step away" in result.stdout
+    assert "the path should be a shortest one, of length 8 + 4*sqrt(2)" in result.stdout
+    assert "4 of the public checks failed" in result.stdout
