@@ -65,6 +65,7 @@ def record_of(submission: Submission, source: bytes | None, result: SubmissionRe
         "tests": [{
             "name": t.name, "stub": t.stub, "score": t.score, "max_score": t.max_score,
             "output": t.output, "hidden": t.hidden, "evidence": t.evidence,
+            "misconception": t.misconception,
         } for t in result.tests],
         "seconds": round(seconds, 3),
     }

@@ -15,6 +15,8 @@ from autograder.sandbox.limits import Limits
 from autograder.sandbox.runner import RunOutcome, run_request
 from autograder.sandbox.workdir import resource_path
 
+from .misconceptions import describe
+from .misconceptions import name as name_misconception
 from .rubric import GROUPS, Test, all_tests, cases_of
 from .verdict import Verdict, failed
 
@@ -40,6 +42,7 @@ class TestResult:
     output: str
     hidden: bool
     evidence: dict = field(default_factory=dict)
+    misconception: dict | None = None
 
     @property
     def passed(self) -> bool:
@@ -111,15 +114,20 @@ def _judge(test: Test, outcome: RunOutcome | None, load_error: dict | None) -> T
     else:
         verdict = _verdict(test, outcome)
     score = round(test.points * max(0.0, min(1.0, verdict.fraction)), 4)
-    return TestResult(test.name, test.stub, score, test.points, verdict.message, test.hidden,
-                      verdict.evidence)
+    output = verdict.message
+    if verdict.misconception:
+        output += "\n\n" + describe(verdict.misconception)
+    return TestResult(test.name, test.stub, score, test.points, output, test.hidden,
+                      verdict.evidence, verdict.misconception)
 
 
 def _verdict(test: Test, outcome: RunOutcome) -> Verdict:
     for case in test.cases:
         failure = outcome.failures.get(case.id)
         if failure:
-            return failed(_failure_message(failure, case.budget), case_failure=failure["kind"])
+            verdict = failed(_failure_message(failure, case.budget),
+                             case_failure=failure["kind"])
+            return verdict.naming(_endless_on_failure(case, failure, outcome))
     observations = [outcome.observations.get(case.id) for case in test.cases]
     if any(not isinstance(o, dict) for o in observations):
         return failed("The probe sent no usable observation for this test.")
@@ -129,6 +137,18 @@ def _verdict(test: Test, outcome: RunOutcome) -> Verdict:
         return failed(f"The observations of this test could not be judged "
                       f"({type(error).__name__}); this counts as a failure.",
                       judge_error=type(error).__name__)
+
+
+def _endless_on_failure(case, failure: dict, outcome: RunOutcome) -> dict | None:
+    """Name the endless loop when only the unreachable worlds ran out of time."""
+    if failure["kind"] != "timeout" or case.facts.get("reachable", True):
+        return None
+    finished = [o for o in outcome.observations.values() if o.get("returned") is True]
+    if not finished:
+        return None  # every solve misbehaves: the evidence does not single out failure
+    return name_misconception("unreachable_loop", "solve() ran past its budget on a world "
+                              "whose goal cannot be reached, while it finished where a path "
+                              "exists.")
 
 
 def _failure_message(failure: dict, budget: float) -> str:

@@ -109,6 +109,7 @@ class _Search:
         self.g: dict[State, float] = {problem.start: 0.0}
         self.parents: dict[State, set[State]] = {problem.start: set()}
         self.closed: set[State] = set()
+        self.fifo_pops = 0  # pops of the earliest-discovered open state (BFS's rule)
 
     def open_states(self) -> list[State]:
         return [s for s in self.g if s not in self.closed]
@@ -183,7 +184,8 @@ def _labels_agree(result: Replay, search: _Search, snap: dict, step: int, show) 
             via = ", ".join(sorted(show(p) or "?" for p in search.parents[s])) or "the start"
             _fail(result, "wrong_g", step,
                   f"{when}, g({name}) = {_num(g[s])}, but the cheapest route found so far gives "
-                  f"{true_g:g} (via {via})", state=list(s), seen=_plain(g[s]), expected=true_g)
+                  f"{true_g:g} (via {via})", state=list(s), seen=_plain(g[s]), expected=true_g,
+                  closed=s in search.closed)
             return False
         true_f = true_g + search.p.h(s)
         if s not in f or not isinstance(f[s], float) or not close(f[s], true_f):
@@ -214,11 +216,13 @@ def _pop_legal(result: Replay, search: _Search, x: State, step: int, show) -> bo
               state=list(x))
         return False
     best = search.best_open()
+    search.fifo_pops += x == search.open_states()[0]
     if not close(search.f(x), search.f(best)) and search.f(x) > search.f(best):
         _fail(result, "illegal_pop", step + 1,
               f"expansion {step + 1} pops {name} with f = {search.f(x):g}, but "
               f"{show(best)} was open with the lower f = {search.f(best):g}",
-              state=list(x), better=list(best), f_popped=search.f(x), f_better=search.f(best))
+              state=list(x), better=list(best), f_popped=search.f(x), f_better=search.f(best),
+              all_fifo=search.fifo_pops == step + 1)
         return False
     return True
 

@@ -30,12 +30,16 @@ class Case:
         What the probe needs (``kind``, ``world``, ``calls`` ...).
     budget : float
         Wall-clock seconds the case may take.
+    facts : dict
+        What the judge knows about the case and the probe must not (e.g.
+        whether the goal is reachable); never sent.
     """
 
     id: str
     group: str
     payload: dict = field(hash=False, compare=False)
     budget: float = 5.0
+    facts: dict = field(default_factory=dict, hash=False, compare=False)
 
     def request(self) -> dict:
         """The case as sent to the probe."""

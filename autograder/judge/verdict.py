@@ -18,11 +18,20 @@ class Verdict:
         Markdown for the student: what was expected and what happened.
     evidence : dict
         Plain facts from the run (for misconception diagnosis and reports).
+    misconception : dict or None
+        The misconception the evidence singles out, if one does.
     """
 
     fraction: float
     message: str
     evidence: dict = field(default_factory=dict)
+    misconception: dict | None = None
+
+    def naming(self, record: dict | None) -> Verdict:
+        """This verdict with ``record`` as its misconception (None: unchanged)."""
+        if record is not None and not self.passed:
+            self.misconception = record
+        return self
 
     @property
     def passed(self) -> bool:

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 
+from ..misconceptions import name as name_misconception
 from ..problems import rect_spec
 from ..rubric import Case, Test
 from ..verdict import failed, passed
@@ -69,9 +70,32 @@ def _check_fixed(observations):
             problems.append(f"`distance({fmt_state(a)}, {fmt_state(b)})` returned "
                             f"{value:.10g}, expected {expected:.10g}")
     if problems:
-        return failed("distance must be the Euclidean length sqrt(dx^2 + dy^2).\n\n"
-                      + listing(problems), wrong_pairs=wrong)
+        verdict = failed("distance must be the Euclidean length sqrt(dx^2 + dy^2).\n\n"
+                         + listing(problems), wrong_pairs=wrong)
+        return verdict.naming(_length_form(values))
     return passed(f"Euclidean on all {len(pairs)} pairs.")
+
+
+# Other lengths a distance can mistakenly compute, with the misconception each shows.
+LENGTH_FORMS = (
+    ("diagonal_cost_one", "max(|dx|, |dy|): a diagonal step costs 1",
+     lambda dx, dy: max(abs(dx), abs(dy))),
+    ("squared_distance", "dx^2 + dy^2, without the square root", lambda dx, dy: dx * dx + dy * dy),
+    ("manhattan_distance", "|dx| + |dy|", lambda dx, dy: abs(dx) + abs(dy)),
+)
+
+
+def _length_form(values: list) -> dict | None:
+    """The misconception whose length formula fits every returned value, if one does."""
+    if any(v is None for v in values):
+        return None
+    for misconception, text, length in LENGTH_FORMS:
+        if all(_close(v, length(b[0] - a[0], b[1] - a[1]))
+               for (a, b, _), v in zip(FIXED_PAIRS, values, strict=True)):
+            return name_misconception(misconception,
+                                      f"Every value you returned equals {text}, e.g. "
+                                      f"distance((0, 0), (1, 1)) = {values[2]:g}.")
+    return None
 
 
 def _check_symmetric(observations):

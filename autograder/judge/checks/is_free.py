@@ -7,6 +7,7 @@ against the oracle's geometry).
 
 from __future__ import annotations
 
+from ..misconceptions import name as name_misconception
 from ..problems import rect_spec
 from ..rubric import Case, Test
 from ..verdict import failed, passed
@@ -17,7 +18,12 @@ GROUP = "is_free"
 
 
 def _points_test(name: str, points: float, states: tuple, expected: bool, summary: str,
-                 why: str) -> Test:
+                 why: str, misconception: str | None = None) -> Test:
+    """A test of is_free on ``states``, all expected to be ``expected``.
+
+    ``misconception`` is named only when *every* state of the set comes back
+    wrong: then the run shows the rule itself is missing, not a slip.
+    """
     case = Case(f"{name}.case", GROUP, {
         "kind": "call", "method": "is_free", "world": rect_spec(FREE_CHECKS),
         "calls": [[list(s)] for s in states]})
@@ -35,8 +41,14 @@ def _points_test(name: str, points: float, states: tuple, expected: bool, summar
                 wrong.append(f"`is_free({fmt_state(state)})` returned "
                              f"{fmt_value(result.get('value'))}, expected {expected}")
         if wrong:
-            return failed(f"{summary} {why}\n\n{listing(wrong)}", wrong=len(wrong),
-                          expected=expected)
+            verdict = failed(f"{summary} {why}\n\n{listing(wrong)}", wrong=len(wrong),
+                             expected=expected)
+            all_wrong = len(wrong) == len(states) and not any("raised" in r for r in
+                                                               observation["results"])
+            if misconception and all_wrong:
+                verdict.naming(name_misconception(
+                    misconception, f"All {len(states)} such states came back {not expected}."))
+            return verdict
         return passed(f"{summary} All {len(states)} states right.")
 
     return Test(f"is_free.{name}", GROUP, points, (case,), check, summary)
@@ -52,24 +64,25 @@ TESTS = (
         ((0, 0), (10, 0), (0, 8), (10, 8), (0, 4), (10, 4), (5, 0), (5, 8)), True,
         "States exactly on the boundary of the state space are free.",
         "The bounds are inclusive: `statespace_lo <= x <= statespace_hi` on each axis "
-        "(Ch. 1: the free space includes its boundary here)."),
+        "(Ch. 1: the free space includes its boundary here).", "exclusive_bounds"),
     _points_test(
         "outside_bounds", 4,
         ((-0.01, 4), (10.01, 4), (5, -0.01), (5, 8.01), (-3, -3), (20, 4), (5, 100),
          (10.01, 8.01)), False,
         "States outside the state space are not free.",
         "A state beyond either bound on either axis is not in the free space, even where "
-        "no obstacle is (Ch. 1: C_free is part of the map)."),
+        "no obstacle is (Ch. 1: C_free is part of the map).", "bounds_ignored"),
     _points_test(
         "obstacle_interior", 3, ((4, 4), (3, 3), (5, 5), (7.5, 3.5), (7, 1), (8, 6)), False,
         "States inside or on the edge of an obstacle are not free.",
-        "Use `self.occupancy.is_free(x)`: it knows the obstacles."),
+        "Use `self.occupancy.is_free(x)`: it knows the obstacles.", "obstacles_ignored"),
     _points_test(
         "margin_band", 2,
         ((2.95, 4), (5.05, 4), (4, 2.95), (4, 5.05), (6.95, 3), (7.5, 6.05)), False,
         "States within the 1% safety margin around an obstacle are not free.",
         "Each obstacle is grown by 1% of the world's width (x) and height (y), as "
-        "`DetOccupancyGrid2D.is_free` does; use it rather than your own rectangle test."),
+        "`DetOccupancyGrid2D.is_free` does; use it rather than your own rectangle test.",
+        "margin_ignored"),
     _points_test(
         "next_to_obstacle", 1,
         ((2.85, 4), (5.15, 4), (4, 2.9), (4, 5.1), (6.85, 3), (8.15, 3)), True,

@@ -6,6 +6,7 @@ Expected neighbourhoods come from the judge's own grid geometry.
 
 from __future__ import annotations
 
+from ..misconceptions import name as name_misconception
 from ..problems import rect_spec
 from ..rubric import Case, Test
 from ..verdict import failed, passed
@@ -50,8 +51,12 @@ def _returned(observation, states):
         yield x, [tuple(s) for s in value], None
 
 
-def _neighbor_test(name, points, world, states, summary, judge_call) -> Test:
-    """A test that applies ``judge_call(world, x, returned) -> list[str]`` to each call."""
+def _neighbor_test(name, points, world, states, summary, judge_call, diagnose=None) -> Test:
+    """A test that applies ``judge_call(world, x, returned) -> list[str]`` to each call.
+
+    ``diagnose(world, calls) -> misconception | None`` looks at every
+    ``(x, returned)`` pair of a failed test for a misconception's signature.
+    """
     case = _case(name, world, states)
 
     def check(observations):
@@ -59,11 +64,15 @@ def _neighbor_test(name, points, world, states, summary, judge_call) -> Test:
         blocked = not_run(observation, "get_neighbors")
         if blocked:
             return blocked
-        problems = []
+        problems, calls = [], []
         for x, returned, problem in _returned(observation, states):
             problems += [problem] if problem else judge_call(world, x, returned)
+            calls.append((tuple(x), returned))
         if problems:
-            return failed(f"{summary}\n\n{listing(problems)}", problems=len(problems))
+            verdict = failed(f"{summary}\n\n{listing(problems)}", problems=len(problems))
+            if diagnose and all(r is not None for _, r in calls):
+                verdict.naming(diagnose(world, calls))
+            return verdict
         return passed(summary)
 
     return Test(f"get_neighbors.{name}", GROUP, points, (case,), check, summary)
@@ -136,19 +145,61 @@ def _no_self_no_duplicates(world, x, returned) -> list[str]:
     return problems
 
 
+def _four_connected(world, calls) -> dict | None:
+    """Every call returned exactly the axis neighbours, never a diagonal."""
+    for x, returned in calls:
+        if set(returned) - {x} != set(_around(world, x, CARDINAL)):
+            return None
+    return name_misconception("four_connected", "Every call returned exactly the 4 axis "
+                              "neighbours and none of the 4 diagonals.")
+
+
+def _unfree(world, calls) -> dict | None:
+    for x, returned in calls:
+        bad = [s for s in returned if not world.is_free(s)]
+        if bad:
+            return name_misconception(
+                "unfree_neighbors", f"get_neighbors({fmt_state(x)}) returned "
+                f"{fmt_state(bad[0])}, which is not free.")
+    return None
+
+
+def _drift(world, calls) -> dict | None:
+    for x, returned in calls:
+        for s in returned:
+            snapped = world.snap(s)
+            if s != snapped and max(abs(s[0] - snapped[0]), abs(s[1] - snapped[1])) < 1e-9:
+                return name_misconception(
+                    "float_drift", f"get_neighbors({fmt_state(x)}) returned ({s[0]!r}, "
+                    f"{s[1]!r}), a rounding error away from the grid state "
+                    f"({snapped[0]!r}, {snapped[1]!r}).")
+    return None
+
+
+def _itself(world, calls) -> dict | None:
+    for x, returned in calls:
+        if x in returned:
+            return name_misconception("self_neighbor", f"get_neighbors({fmt_state(x)}) "
+                                      f"returned {fmt_state(x)} itself.")
+    return None
+
+
 FINE_STATES = tuple(_grid_state(FINE_GRID, i, j) for i, j in ((7, 3), (13, 9), (21, 2), (4, 17)))
 
 TESTS = (
     _neighbor_test("open_space", 5, NEIGHBOR_CHECKS, ((1, 1), (4, 1), (1, 4)),
-                   "In open space a state has exactly its 8 neighbours.", _all_eight),
+                   "In open space a state has exactly its 8 neighbours.", _all_eight,
+                   _four_connected),
     _neighbor_test("obstacles_excluded", 4, NEIGHBOR_CHECKS, ((2, 3), (5, 4), (2, 2)),
-                   "Next to an obstacle only the free neighbours are returned.", _no_unfree),
+                   "Next to an obstacle only the free neighbours are returned.", _no_unfree,
+                   _unfree),
     _neighbor_test("bounds_excluded", 4, NEIGHBOR_CHECKS, ((0, 0), (6, 6), (0, 3), (3, 6)),
-                   "At the edges of the state space no neighbour lies outside it.", _in_bounds),
+                   "At the edges of the state space no neighbour lies outside it.", _in_bounds,
+                   _unfree),
     _neighbor_test("snapped_fine_grid", 4, FINE_GRID, FINE_STATES,
                    "At resolution 0.1 with the grid anchored at (0.33, 0.47), every neighbour "
-                   "is exactly a grid state.", _snapped),
+                   "is exactly a grid state.", _snapped, _drift),
     _neighbor_test("no_self_no_duplicates", 3, NEIGHBOR_CHECKS, ((1, 1), (2, 3), (0, 0)),
                    "A state is never its own neighbour and no neighbour is listed twice.",
-                   _no_self_no_duplicates),
+                   _no_self_no_duplicates, _itself),
 )

@@ -11,6 +11,7 @@ from __future__ import annotations
 from functools import cache
 
 from .. import lesson, tables
+from ..misconceptions import name as name_misconception
 from ..paths import check_path, decode_path
 from ..problems import Problem, graph_problem, grid4_problem, rect_problem
 from ..replay import close, decode_labels, replay
@@ -26,6 +27,7 @@ from ..worlds import (
     WALLED_OFF,
 )
 from .common import fmt_state
+from .diagnose_solve import from_form, from_path, from_replay
 from .outcome import return_note, solve_blocked
 
 GROUP = "solve"
@@ -46,9 +48,10 @@ def solve_case(name: str, world, record: str = "light", group: str = GROUP,
     """A case that runs solve() on ``world``."""
     problem = problem_of(world)
     states = len(problem.oracle.states()) if problem.oracle else 16
+    reachable = problem.oracle is None or problem.oracle.optimal_cost() is not None
     return Case(f"{group}.{name}.case", group, {
         "kind": "solve", "record": record, "max_expansions": 20 * states + 100,
-        **problem.case_fields()}, budget=budget)
+        **problem.case_fields()}, budget=budget, facts={"reachable": reachable})
 
 
 # -- the lesson's traces ------------------------------------------------------
@@ -69,11 +72,13 @@ def _trace_test(name: str, points: float, world, lesson_rows, cost: float, show_
         table = tables.render(mine, theirs, marked)
         evidence = {"replay": run.kind, "step": run.step, **run.evidence}
         if not run.legal:
-            return failed(f"Your search departs from A* at step {run.step}: {run.problem}."
-                          f"\n\n{table}", **evidence)
+            verdict = failed(f"Your search departs from A* at step {run.step}: {run.problem}."
+                             f"\n\n{table}", **evidence)
+            return verdict.naming(from_replay(problem, observation, run))
         verdict = check_path(problem, observation.get("path"), cost)
         if not verdict.passed:
-            return failed(f"{verdict.message}\n\n{table}", **evidence, **verdict.evidence)
+            return failed(f"{verdict.message}\n\n{table}", **evidence,
+                          **verdict.evidence).naming(from_path(verdict.evidence))
         same = ("Your run matches the lesson's table row for row." if marked is None else
                 f"Your run is a legal A* run; from row {marked} on it differs from the "
                 "lesson's table only by a different legal tie-break.")
@@ -93,11 +98,13 @@ def _check_replay(observations):
     run = replay(problem, observation)
     evidence = {"replay": run.kind, "step": run.step, **run.evidence}
     if not run.legal:
-        return failed(f"On an 8-connected world with a wall, your search departs from A* at "
-                      f"step {run.step}: {run.problem}.", **evidence)
+        verdict = failed(f"On an 8-connected world with a wall, your search departs from A* "
+                         f"at step {run.step}: {run.problem}.", **evidence)
+        return verdict.naming(from_replay(problem, observation, run))
     verdict = check_path(problem, observation.get("path"), problem.oracle.optimal_cost())
     if not verdict.passed:
-        return failed(verdict.message, **evidence, **verdict.evidence)
+        return failed(verdict.message, **evidence,
+                      **verdict.evidence).naming(from_path(verdict.evidence))
     return passed("Every pop had the lowest f and every label was right after every step."
                   + return_note(observation), **evidence)
 
@@ -124,13 +131,17 @@ def _check_heuristic(observations):
             return failed(
                 f"At {fmt_state(s)} the heuristic read from your labels is h = f - g = "
                 f"{f[s]:.4g} - {g[s]:.4g} = {h[s]:.4g} < 0: f must be g + h with h >= 0.",
-                negative_h=True, state=list(s), g=g[s], f=f[s])
+                negative_h=True, state=list(s), g=g[s], f=f[s]).naming(
+                from_form(problem, g, f))
         if h[s] > true and not close(h[s], true):
-            return failed(
+            verdict = failed(
                 f"At {fmt_state(s)} your heuristic is h = f - g = {h[s]:.4g}, but the true "
                 f"cost-to-go is only h* = {true:.4g}: the heuristic overestimates, so it is "
                 "not admissible (Ch. 4).", inadmissible=True, state=list(s), h=h[s],
                 h_star=true, g=g[s], f=f[s])
+            return verdict.naming(from_form(problem, g, f) or name_misconception(
+                "overestimating_heuristic",
+                f"h{fmt_state(s)} = {h[s]:.4g} > h* = {true:.4g}."))
     for s in labelled:
         for n, cost in problem.neighbors(s):
             if n in h and h[s] > cost + h[n] and not close(h[s], cost + h[n]):
@@ -167,6 +178,10 @@ def judge_optimal(observation: dict, problem: Problem):
     verdict = check_path(problem, observation.get("path"), problem.oracle.optimal_cost())
     verdict.message += return_note(observation)
     verdict.evidence["expansions"] = len(observation.get("expansions", []))
+    if not verdict.passed:
+        final = observation.get("final", {})
+        verdict.naming(from_path(verdict.evidence) or from_form(
+            problem, decode_labels(final.get("g")), decode_labels(final.get("f"))))
     return verdict
 
 
@@ -175,6 +190,10 @@ def _judge_no_path(observation: dict, what: str):
     if blocked:
         blocked.message += (" When the open set runs empty, solve() must return False "
                             "(Ch. 6, completeness).")
+        if blocked.evidence.get("raised") not in (None, "NotImplementedError"):
+            blocked.naming(name_misconception(
+                "unreachable_exception", f"solve() raised {blocked.evidence['raised']} when "
+                "no path existed."))
         return blocked
     if observation.get("returned") is not False:
         return failed(f"{what}, yet solve() returned {observation.get('returned')!r}.",
@@ -225,7 +244,9 @@ def _check_efficiency(observations):
     if repeated:
         return failed(f"{fmt_state(repeated[0])} was expanded more than once "
                       f"({len(repeated)} states in all): a closed state must be skipped "
-                      "(Ch. 5).", reexpanded=len(repeated), expansions=len(expanded))
+                      "(Ch. 5).", reexpanded=len(repeated), expansions=len(expanded)).naming(
+            name_misconception("no_closed_set", f"{len(repeated)} states were expanded "
+                               "more than once."))
     optimal = problem.oracle.optimal_cost()
     g_star = problem.oracle.cost_to_arrive()
     bound = sum(1 for v in g_star.values() if v <= optimal or close(v, optimal))

@@ -1,0 +1,105 @@
+"""The misconceptions the judge can name, in the lesson's own terms.
+
+A check names one only when the evidence of the run matches its signature
+(see the checks); when the evidence does not single one out, the message
+says what was observed and names nothing. Each entry points to the chapter
+of Lesson 3 that explains it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Misconception:
+    id: str
+    title: str
+    chapter: str
+    lesson: str
+
+    def named(self, evidence: str) -> dict:
+        """The record of this misconception as seen in one run."""
+        return {"id": self.id, "title": self.title, "chapter": self.chapter,
+                "lesson": self.lesson, "evidence": evidence}
+
+
+_ALL = (
+    Misconception("manhattan_heuristic", "Manhattan heuristic on an 8-connected grid", "Ch. 4",
+                  "Manhattan distance overestimates the cost-to-go once diagonal moves are "
+                  "allowed, so it is not admissible there and A* may return a longer path. "
+                  "Use the Euclidean distance (self.distance)."),
+    Misconception("overestimating_heuristic", "Heuristic overestimates the cost-to-go",
+                  "Ch. 4", "An admissible heuristic never exceeds the true cost-to-go h*."),
+    Misconception("diagonal_cost_one", "Diagonal step costs 1 instead of sqrt(2)", "Ch. 2",
+                  "A diagonal step across a cell is sqrt(2) long; charging 1 makes zigzags "
+                  "look as cheap as straight runs."),
+    Misconception("squared_distance", "Squared distance instead of distance", "Ch. 2",
+                  "sqrt(dx^2 + dy^2) is the length; without the square root costs do not add "
+                  "up along a path."),
+    Misconception("manhattan_distance", "Manhattan length as the edge cost", "Ch. 2",
+                  "The handout's cost is Euclidean: a diagonal step costs sqrt(2), not 2."),
+    Misconception("bfs_order", "Breadth-first (FIFO) order that ignores costs", "Ch. 3",
+                  "BFS pops the oldest open state; A* must pop the one with the lowest f."),
+    Misconception("dijkstra", "Dijkstra: f = g, the heuristic is left out", "Ch. 3 / Ch. 5",
+                  "With h = 0 the path is still optimal, but the search floods in every "
+                  "direction and expands far more states than A*."),
+    Misconception("greedy", "Greedy best-first: f = h, the cost so far is left out", "Ch. 7",
+                  "Without g the search beelines toward the goal and is not optimal."),
+    Misconception("weighted_heuristic", "Weighted heuristic: f = g + eps * h with eps > 1",
+                  "Ch. 7", "Weighting h trades optimality for speed; A* uses eps = 1."),
+    Misconception("no_closed_set", "Closed states are expanded again", "Ch. 5",
+                  "Once popped, a state's cost is final; skip neighbours already in the "
+                  "closed set."),
+    Misconception("worse_paths_accepted", "Worse routes overwrite better labels", "Ch. 3",
+                  "Label correcting lowers g only when the candidate is cheaper."),
+    Misconception("parent_not_updated", "came_from not updated when g improves", "Ch. 3",
+                  "When a cheaper route to a state is found its parent must change too, "
+                  "or the path is rebuilt along the old, dearer route."),
+    Misconception("f_not_updated", "est_cost_through (f) not updated when g improves",
+                  "Ch. 3 / Ch. 5", "f = g + h must follow every correction of g, or the "
+                  "state keeps its old priority."),
+    Misconception("goal_test_on_push", "Goal tested when generated, not when popped",
+                  "Ch. 5 / Ch. 6", "A* may only stop when the goal has the lowest f; a "
+                  "goal reached first is not necessarily reached cheapest."),
+    Misconception("float_drift", "Neighbours drift off the grid (not snapped)", "Ch. 2",
+                  "Adding the resolution to floats accumulates rounding error; pass every "
+                  "neighbour through snap_to_grid."),
+    Misconception("four_connected", "Only the 4 axis-aligned neighbours", "Ch. 2",
+                  "The homework's grid is 8-connected: the diagonals are neighbours too."),
+    Misconception("self_neighbor", "The state itself returned as a neighbour", "Ch. 2",
+                  "The 8 neighbours exclude the state (dx, dy) = (0, 0)."),
+    Misconception("unfree_neighbors", "Neighbours returned without checking is_free", "Ch. 2",
+                  "Only free states are nodes of the graph; filter with self.is_free."),
+    Misconception("bounds_ignored", "State-space bounds ignored in is_free", "Ch. 1",
+                  "The free space is inside the map: check statespace_lo and statespace_hi."),
+    Misconception("exclusive_bounds", "Bounds treated as exclusive", "Ch. 1",
+                  "The handout's bounds are inclusive: lo <= x <= hi."),
+    Misconception("obstacles_ignored", "Obstacles ignored in is_free", "Ch. 1",
+                  "A state inside an obstacle is in C_obs, not C_free: ask self.occupancy."),
+    Misconception("margin_ignored", "Obstacles' 1% safety margin ignored", "Ch. 1",
+                  "The obstacles are inflated by 1% of the world's size (the given "
+                  "DetOccupancyGrid2D.is_free); a rectangle test of your own misses it."),
+    Misconception("path_reversed", "Path reversed (goal first)", "Ch. 3",
+                  "Following parents gives the path backwards; it must run start to goal."),
+    Misconception("start_missing", "Path misses the start state", "Ch. 3",
+                  "The path includes x_init and x_goal."),
+    Misconception("unreachable_exception", "Exception instead of returning False",
+                  "Ch. 6", "A* is complete: when the open set runs empty it reports failure "
+                  "by returning False."),
+    Misconception("unreachable_loop", "Endless loop instead of returning False", "Ch. 6",
+                  "A* is complete: the loop must end when the open set is empty."),
+)
+
+CATALOGUE = {m.id: m for m in _ALL}
+
+
+def name(misconception_id: str, evidence: str) -> dict:
+    """The record of a misconception, with the run's own evidence."""
+    return CATALOGUE[misconception_id].named(evidence)
+
+
+def describe(record: dict) -> str:
+    """Markdown paragraph naming the misconception for the student."""
+    return (f"**Likely misconception: {record['title']}** ({record['chapter']}). "
+            f"{record['evidence']} {record['lesson']}")
