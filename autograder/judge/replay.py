@@ -152,10 +152,16 @@ def replay(problem: Problem, observation: dict) -> Replay:
         if x is None:
             return _fail(result, "expanded_unreached", step, "get_neighbors was called on "
                          "something that is not a state")
-        if not _pop_legal(result, search, x, step, show):
+        if not _pop_legal(result, search, x, step, show, snapshots[step]):
             return result
         search.expand(x)
     final_step = len(expansions)
+    if _returned_mid_expansion(search, observation, expansions):
+        return _fail(result, "stopped_early", final_step,
+                     f"solve() returned True while it was still generating the neighbours of "
+                     f"{show(expansions[-1])}: the goal {show(problem.goal)} was among them, "
+                     "but it must be tested when popped, not when generated",
+                     mid_expansion=list(expansions[-1]))
     if not _labels_agree(result, search, snapshots[-1], final_step, show):
         return result
     result.rows.append(_row(final_step, expansions[-1] if expansions else None, snapshots[-1],
@@ -203,7 +209,21 @@ def _labels_agree(result: Replay, search: _Search, snap: dict, step: int, show) 
     return True
 
 
-def _pop_legal(result: Replay, search: _Search, x: State, step: int, show) -> bool:
+def _returned_mid_expansion(search: _Search, observation: dict, expansions: list) -> bool:
+    """solve() returned True before labelling the last expansion's neighbours,
+    and the goal was one of them: it stopped on generating the goal."""
+    if observation.get("returned") is not True or not expansions or expansions[-1] is None:
+        return False
+    last = expansions[-1]
+    neighbours = [s for s, _ in search.p.neighbors(last)]
+    if search.p.goal not in neighbours:
+        return False
+    final_g = decode_labels((observation.get("final") or {}).get("g"))
+    return any(s not in final_g for s in neighbours if s not in search.closed)
+
+
+def _pop_legal(result: Replay, search: _Search, x: State, step: int, show,
+               snap: dict) -> bool:
     name = show(x) or repr(x)
     if x in search.closed:
         _fail(result, "reexpanded", step + 1,
@@ -216,7 +236,9 @@ def _pop_legal(result: Replay, search: _Search, x: State, step: int, show) -> bo
               state=list(x))
         return False
     best = search.best_open()
-    search.fifo_pops += x == search.open_states()[0]
+    # BFS pops the open state labelled first, in the student's own insertion order.
+    oldest = next((s for s in decode_labels(snap.get("g")) if s not in search.closed), None)
+    search.fifo_pops += x == oldest
     if not close(search.f(x), search.f(best)) and search.f(x) > search.f(best):
         _fail(result, "illegal_pop", step + 1,
               f"expansion {step + 1} pops {name} with f = {search.f(x):g}, but "

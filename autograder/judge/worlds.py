@@ -115,3 +115,11 @@ INTEGRATION_CLUTTERED = RectWorld(
     obstacles=OPTIMAL[0.25].obstacles,
     start=(0.6, 0.35), goal=(4.4, 4.45), resolution=0.25,
 )
+
+
+def by_name(name: str) -> RectWorld | None:
+    """The rubric world called ``name`` (for pictures), or None."""
+    worlds = [FREE_CHECKS, NEIGHBOR_CHECKS, FINE_GRID, HW2_SIMPLE, REPLAY_8, *OPTIMAL.values(),
+              WALLED_OFF, GOAL_IN_OBSTACLE, GOAL_OUT_OF_BOUNDS, START_IS_GOAL,
+              INTEGRATION_CLUTTERED]
+    return next((w for w in worlds if w.name == name), None)

@@ -299,7 +299,7 @@ VARIANTS: dict[str, Variant] = {
         description=("Uses strict inequalities for the bounds, so the border itself counts as "
                      "outside."),
         kind="bug",
-        misconception="bounds_exclusive",
+        misconception="exclusive_bounds",
         patches=(("if not low <= coordinate <= high:", "if not low < coordinate < high:"),),
         fails=fails("is_free.bounds_inclusive"),
         unsure=fails("integration.cluttered"),
@@ -315,7 +315,9 @@ VARIANTS: dict[str, Variant] = {
         kind="bug",
         misconception="margin_ignored",
         patches=(("        return self.occupancy.is_free(x)\n", _own_rect_test("0")),),
-        fails=fails("is_free.margin_band"),
+        # Reconciled with the grader: the cluttered world's optimal path for this
+        # is_free runs through a margin band, a step the judge's grid forbids.
+        fails=fails("is_free.margin_band", "integration.cluttered"),
         unsure=fails("integration.cluttered"),
     ),
     # Own rectangle test with .05 for .01 (0.5 in x, 0.4 in y on the 10x8
@@ -329,7 +331,7 @@ VARIANTS: dict[str, Variant] = {
     "margin_too_large": Variant(
         description="Re-implements the obstacle test with a 5% margin instead of 1% (typed .05).",
         kind="bug",
-        misconception="margin_too_large",
+        misconception=None,
         patches=(("        return self.occupancy.is_free(x)\n", _own_rect_test(".05")),),
         fails=fails("is_free.next_to_obstacle", "integration.cluttered"),
         unsure=fails("integration.cluttered", "is_free.inside", "is_free.bounds_inclusive"),
@@ -348,7 +350,9 @@ VARIANTS: dict[str, Variant] = {
         patches=(_replace_body(
             "distance",
             "        return float(max(abs(x1[0] - x2[0]), abs(x1[1] - x2[1])))\n"),),
-        fails=fails("distance.fixed_pairs") | INTEGRATION,
+        # Reconciled with the grader: in the cluttered world the cheapest path by
+        # max(|dx|, |dy|) happens to be a Euclidean-optimal one, so only HW2 fails.
+        fails=fails("distance.fixed_pairs", "integration.hw2_simple"),
         unsure=fails("integration.cluttered"),
     ),
     # No sqrt: equals Euclidean only at 0 and 1 -> fixed_pairs; symmetric and
@@ -365,6 +369,44 @@ VARIANTS: dict[str, Variant] = {
             "        return float((x1[0] - x2[0]) ** 2 + (x1[1] - x2[1]) ** 2)\n"),),
         fails=fails("distance.fixed_pairs"),
         unsure=fails("integration.cluttered"),
+    ),
+    # Each coordinate is compared with the other axis's bounds. The world of
+    # the is_free tests is 10 x 8, so states with x in (8, 10] count as outside
+    # (inside, bounds_inclusive, next_to_obstacle) and y in (8, 10] as inside
+    # (outside_bounds). Obstacles are the occupancy's. The integration worlds
+    # are square, where the swap changes nothing.
+    "swapped_axes": Variant(
+        description="Checks x against the y bounds and y against the x bounds.",
+        kind="bug",
+        misconception=None,
+        patches=(("for coordinate, low, high in zip(x, self.statespace_lo, self.statespace_hi):",
+                  "for coordinate, low, high in zip(x, self.statespace_lo[::-1],\n"
+                  "                                        self.statespace_hi[::-1]):"),),
+        fails=fails("is_free.inside", "is_free.bounds_inclusive", "is_free.outside_bounds",
+                    "is_free.next_to_obstacle"),
+    ),
+    # The difference of the two states' norms: zero for equal states, but
+    # signed (not symmetric) and not the length of the step. Negative step
+    # costs wreck every search of the integration runs.
+    "norm_difference": Variant(
+        description="distance returns norm(x1) - norm(x2) instead of norm(x1 - x2).",
+        kind="bug",
+        misconception=None,
+        patches=(_replace_body(
+            "distance",
+            "        return float(np.linalg.norm(x1) - np.linalg.norm(x2))\n"),),
+        fails=fails("distance.fixed_pairs", "distance.symmetric") | INTEGRATION,
+    ),
+    # Every call costs 1, even between equal states: symmetric, but not zero
+    # for x == x and not the Euclidean length. With h = 1 everywhere and unit
+    # steps the search minimises the number of moves, which in both
+    # integration worlds is not the cheapest path.
+    "unit_cost": Variant(
+        description="distance returns 1 for every pair: each move is one step.",
+        kind="bug",
+        misconception=None,
+        patches=(_replace_body("distance", "        return 1.0\n"),),
+        fails=fails("distance.fixed_pairs", "distance.zero_for_equal") | INTEGRATION,
     ),
     # ------------------------------------------------------------ get_neighbors
     # Only the 4 cardinal moves: open_space wants all 8. obstacles_excluded,
@@ -398,7 +440,7 @@ VARIANTS: dict[str, Variant] = {
     "no_snapping": Variant(
         description="get_neighbors adds +-resolution to x but never calls snap_to_grid.",
         kind="bug",
-        misconception="no_snapping",
+        misconception="float_drift",
         patches=(("candidate = self.snap_to_grid(step)", "candidate = step"),),
         fails=fails("get_neighbors.snapped_fine_grid"),
         unsure=fails("integration.cluttered", "get_neighbors.open_space",
@@ -439,7 +481,7 @@ VARIANTS: dict[str, Variant] = {
     "duplicate_neighbors": Variant(
         description="get_neighbors adds the four straight moves and then all eight moves again.",
         kind="bug",
-        misconception="duplicate_neighbors",
+        misconception=None,
         patches=(_replace_body("get_neighbors", """\
         r = self.resolution
         moves = [(r, 0), (-r, 0), (0, r), (0, -r)]
@@ -480,9 +522,10 @@ VARIANTS: dict[str, Variant] = {
                   "                self.est_cost_through[x_neigh] = tentative_cost + (\n"
                   "                    abs(x_neigh[0] - self.x_goal[0])\n"
                   "                    + abs(x_neigh[1] - self.x_goal[1]))\n"),),
+        # Reconciled with the grader: the inflated h still led to optimal paths in
+        # the three finer cluttered worlds; the labels (admissibility, replay) catch it.
         fails=fails("solve.trace_dijkstra_5node", "solve.replay_8connected",
-                    "solve.heuristic_admissible", "solve.optimal_res_0.5",
-                    "solve.optimal_res_0.25", "solve.optimal_res_0.1"),
+                    "solve.heuristic_admissible"),
         unsure=OPTIMAL | fails("integration.cluttered"),
     ),
     # FIFO pops, labels updated as in A*.
@@ -508,7 +551,9 @@ VARIANTS: dict[str, Variant] = {
         misconception="bfs_order",
         patches=((_POP_LINE,
                   "            x_current = next(iter(self.open_set))  # oldest first\n"),),
-        fails=fails("solve.replay_8connected", "solve.efficiency"),
+        # Reconciled with the grader: on the 0.25 world FIFO order stays within
+        # Dijkstra's expansion bound, so efficiency passes; the replay catches it.
+        fails=fails("solve.replay_8connected"),
         unsure=fails("solve.trace_dijkstra_5node", "solve.efficiency", "integration.cluttered")
         | OPTIMAL,
     ),
@@ -541,9 +586,11 @@ VARIANTS: dict[str, Variant] = {
         patches=((_F_LINE,
                   "                self.est_cost_through[x_neigh] = "
                   "self.distance(x_neigh, self.x_goal)\n"),),
+        # Reconciled with the grader: greedy's beeline is optimal in the 0.5 and
+        # 0.25 worlds and a detour in the resolution-1 and 0.1 ones.
         fails=fails("solve.trace_dijkstra_5node", "solve.trace_astar_4x4",
                     "solve.replay_8connected", "solve.heuristic_admissible",
-                    "solve.optimal_res_0.5", "solve.optimal_res_0.25", "solve.optimal_res_0.1"),
+                    "solve.optimal_res_1", "solve.optimal_res_0.1"),
         unsure=OPTIMAL | fails("integration.cluttered"),
     ),
     # f = g + 2h. trace_dijkstra_5node: h = 0 -> passes (checked). The 4x4
@@ -596,8 +643,10 @@ VARIANTS: dict[str, Variant] = {
         kind="bug",
         misconception="worse_paths_accepted",
         patches=((_COMPARE, ""),),
-        fails=fails("solve.replay_8connected", "solve.optimal_res_0.5",
-                    "solve.optimal_res_0.25", "solve.optimal_res_0.1"),
+        # Reconciled with the grader: the dearer overwrite changes the path in the
+        # resolution-1 and 0.1 worlds, not in the 0.5 and 0.25 ones.
+        fails=fails("solve.replay_8connected", "solve.optimal_res_1",
+                    "solve.optimal_res_0.1"),
         unsure=OPTIMAL | fails("integration.cluttered"),
     ),
     # On improvement g and f change, came_from keeps the first parent.
@@ -617,8 +666,10 @@ VARIANTS: dict[str, Variant] = {
                   + "                self.came_from[x_neigh] = x_current\n",
                   "                    self.open_set.add(x_neigh)\n"
                   "                    self.came_from[x_neigh] = x_current\n" + _COMPARE),),
+        # Reconciled with the grader: stale parents change the path in the
+        # resolution-1 and 0.1 worlds, not in the 0.5 and 0.25 ones.
         fails=fails("solve.trace_dijkstra_5node", "solve.replay_8connected",
-                    "solve.optimal_res_0.5", "solve.optimal_res_0.25", "solve.optimal_res_0.1"),
+                    "solve.optimal_res_1", "solve.optimal_res_0.1"),
         unsure=OPTIMAL | fails("integration.cluttered"),
     ),
     # On improvement g and parent change, f keeps its first value.
@@ -663,7 +714,10 @@ VARIANTS: dict[str, Variant] = {
                  (_F_LINE, _F_LINE + "                if x_neigh == self.x_goal:\n"
                   "                    self.path = self.reconstruct_path()\n"
                   "                    return True\n")),
-        fails=fails("solve.trace_astar_4x4", "solve.replay_8connected", "solve.start_is_goal"),
+        # Reconciled with the grader: on the small 8-connected world the goal is
+        # generated last among its parent's neighbours with the lowest f, so the
+        # early stop is indistinguishable from a legal one there.
+        fails=fails("solve.trace_astar_4x4", "solve.start_is_goal"),
         unsure=fails("solve.trace_astar_4x4", "solve.replay_8connected", "integration.cluttered")
         | OPTIMAL,
     ),

@@ -11,7 +11,7 @@ from __future__ import annotations
 from ..labels import FORM_MISCONCEPTION, form_evidence, heuristic_form
 from ..misconceptions import name
 from ..problems import Problem
-from ..replay import Replay, decode_labels
+from ..replay import Replay, close, decode_labels
 from .common import fmt_state
 
 
@@ -24,10 +24,37 @@ def labels_at(observation: dict, step: int | None) -> tuple[dict, dict]:
 
 
 def from_form(problem: Problem, g: dict, f: dict) -> dict | None:
-    """A misconception when the labels show a priority other than g + h."""
+    """A misconception when the labels show a priority other than g + h.
+
+    The forms are told apart by Euclidean and Manhattan distances, which
+    mean something only on the HW2 worlds; on the lesson's toy worlds only
+    f = g (Dijkstra) is recognised, since it needs no geometry.
+    """
     form = heuristic_form(g, f, problem.start, problem.goal)
+    if problem.geometry is not None and form["form"] != "dijkstra":
+        return _dijkstra_only(problem, g, f)
     misconception = FORM_MISCONCEPTION.get(form["form"])
     return name(misconception, form_evidence(form)) if misconception else None
+
+
+def _dijkstra_only(problem: Problem, g: dict, f: dict) -> dict | None:
+    states = [s for s in g if s in f and s != problem.start and isinstance(g[s], float)
+              and isinstance(f[s], float)]
+    telling = [s for s in states if problem.h(s) > 0]
+    if len(telling) >= 2 and all(close(f[s], g[s]) for s in states):
+        return name("dijkstra", f"In your run every label has f = g although h > 0 "
+                    f"({len(states)} labelled states).")
+    return None
+
+
+def _f_from_old_g(observation: dict, problem: Problem, state, f_seen: float) -> bool:
+    """True if ``f_seen`` equals g + h for a dearer g the state held earlier."""
+    h = problem.h(state)
+    for snap in observation.get("snapshots") or []:
+        g_old = decode_labels(snap.get("g")).get(state)
+        if isinstance(g_old, float) and close(f_seen, g_old + h):
+            return True
+    return False
 
 
 def from_replay(problem: Problem, observation: dict, run: Replay) -> dict | None:
@@ -53,7 +80,8 @@ def from_replay(problem: Problem, observation: dict, run: Replay) -> dict | None
         if named:
             return named
     if run.kind == "wrong_f" and facts.get("seen") is not None:
-        if facts["seen"] > facts["expected"]:
+        if facts["seen"] > facts["expected"] and _f_from_old_g(observation, problem, state,
+                                                               facts["seen"]):
             return name("f_not_updated", f"f({show(state)}) = {facts['seen']:g} still "
                         f"reflects a dearer route; g + h is {facts['expected']:g}.")
     if run.kind == "illegal_pop" and facts.get("all_fifo"):
@@ -63,6 +91,10 @@ def from_replay(problem: Problem, observation: dict, run: Replay) -> dict | None
     if run.kind == "stopped_early" and facts.get("better"):
         return name("goal_test_on_push", f"solve() returned while "
                     f"{show(tuple(facts['better']))} still had a lower f than the goal.")
+    if run.kind == "stopped_early" and facts.get("mid_expansion"):
+        return name("goal_test_on_push", f"solve() returned while generating the neighbours "
+                    f"of {show(tuple(facts['mid_expansion']))}, as soon as the goal appeared "
+                    "among them.")
     return None
 
 

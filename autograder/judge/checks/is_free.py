@@ -18,23 +18,29 @@ GROUP = "is_free"
 
 
 def _points_test(name: str, points: float, states: tuple, expected: bool, summary: str,
-                 why: str, misconception: str | None = None) -> Test:
+                 why: str, misconception: str | None = None, controls: tuple = ()) -> Test:
     """A test of is_free on ``states``, all expected to be ``expected``.
 
     ``misconception`` is named only when *every* state of the set comes back
-    wrong: then the run shows the rule itself is missing, not a slip.
+    wrong and every control state (not graded; ``(state, expected)`` pairs)
+    comes back right: then the run shows that one rule is missing, not a
+    slip and not a broader failure.
     """
     case = Case(f"{name}.case", GROUP, {
         "kind": "call", "method": "is_free", "world": rect_spec(FREE_CHECKS),
-        "calls": [[list(s)] for s in states]})
+        "calls": [[list(s)] for s in states + tuple(c for c, _ in controls)]})
 
     def check(observations):
         observation = observations[0]
         blocked = not_run(observation, "is_free")
         if blocked:
             return blocked
+        results = observation["results"]
+        graded, control_results = results[:len(states)], results[len(states):]
+        if len(control_results) != len(controls):
+            raise ValueError("the observation does not answer every call")
         wrong = []
-        for state, result in zip(states, observation["results"], strict=True):
+        for state, result in zip(states, graded, strict=True):
             if "raised" in result:
                 wrong.append(raised_message("is_free", [state], result["raised"]))
             elif result.get("value") is not expected:
@@ -43,9 +49,10 @@ def _points_test(name: str, points: float, states: tuple, expected: bool, summar
         if wrong:
             verdict = failed(f"{summary} {why}\n\n{listing(wrong)}", wrong=len(wrong),
                              expected=expected)
-            all_wrong = len(wrong) == len(states) and not any("raised" in r for r in
-                                                               observation["results"])
-            if misconception and all_wrong:
+            all_wrong = len(wrong) == len(states) and not any("raised" in r for r in results)
+            controls_right = all(r.get("value") is truth for (_, truth), r in
+                                 zip(controls, control_results, strict=True))
+            if misconception and all_wrong and controls_right:
                 verdict.naming(name_misconception(
                     misconception, f"All {len(states)} such states came back {not expected}."))
             return verdict
@@ -82,7 +89,7 @@ TESTS = (
         "States within the 1% safety margin around an obstacle are not free.",
         "Each obstacle is grown by 1% of the world's width (x) and height (y), as "
         "`DetOccupancyGrid2D.is_free` does; use it rather than your own rectangle test.",
-        "margin_ignored"),
+        "margin_ignored", controls=(((4, 4), False), ((7.5, 3.5), False))),
     _points_test(
         "next_to_obstacle", 1,
         ((2.85, 4), (5.15, 4), (4, 2.9), (4, 5.1), (6.85, 3), (8.15, 3)), True,

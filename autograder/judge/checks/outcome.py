@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from ..misconceptions import name
 from ..verdict import Verdict, failed
 
 NOTE_NOT_BOOL = ("Note: solve() returned a {kind}, not True/False as the docstring asks; "
@@ -24,9 +25,12 @@ def solve_blocked(observation: dict) -> Verdict | None:
     error = observation.get("raised")
     if error:
         if error.get("type") == "ExpansionLimit":
-            return failed(f"solve() kept expanding states ({error.get('message')}) on a world "
-                          "that has far fewer: are closed states skipped (Ch. 5)?",
-                          raised="ExpansionLimit")
+            verdict = failed(f"solve() kept expanding states ({error.get('message')}) on a "
+                             "world that has far fewer: are closed states skipped (Ch. 5)?",
+                             raised="ExpansionLimit")
+            return verdict.naming(name("no_closed_set", "solve() expanded more than three "
+                                       "times as many states as the world holds, so states "
+                                       "were expanded again and again."))
         if error.get("type") == "NotImplementedError":
             return failed("solve() raised NotImplementedError: the stub is not implemented "
                           "yet.", raised="NotImplementedError")

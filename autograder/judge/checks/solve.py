@@ -50,7 +50,7 @@ def solve_case(name: str, world, record: str = "light", group: str = GROUP,
     states = len(problem.oracle.states()) if problem.oracle else 16
     reachable = problem.oracle is None or problem.oracle.optimal_cost() is not None
     return Case(f"{group}.{name}.case", group, {
-        "kind": "solve", "record": record, "max_expansions": 20 * states + 100,
+        "kind": "solve", "record": record, "max_expansions": 3 * states + 20,
         **problem.case_fields()}, budget=budget, facts={"reachable": reachable})
 
 
@@ -119,7 +119,8 @@ def _check_heuristic(observations):
          if isinstance(v, float)}
     f = {s: v for s, v in decode_labels(observation["final"].get("f")).items()
          if isinstance(v, float)}
-    labelled = [s for s in g if s in f]
+    # The start's f comes from the given constructor, not from the student's loop.
+    labelled = [s for s in g if s in f and s != problem.start]
     if len(labelled) < 2:
         return failed("No g and f labels were found after solve(): keep `cost_to_arrive` and "
                       "`est_cost_through` up to date, the grader reads them.")
@@ -177,7 +178,7 @@ def judge_optimal(observation: dict, problem: Problem):
                       returned=observation.get("returned"))
     verdict = check_path(problem, observation.get("path"), problem.oracle.optimal_cost())
     verdict.message += return_note(observation)
-    verdict.evidence["expansions"] = len(observation.get("expansions", []))
+    verdict.evidence.update(run_picture_facts(problem, observation))
     if not verdict.passed:
         final = observation.get("final", {})
         verdict.naming(from_path(verdict.evidence) or from_form(
@@ -185,12 +186,21 @@ def judge_optimal(observation: dict, problem: Problem):
     return verdict
 
 
+def run_picture_facts(problem: Problem, observation: dict) -> dict:
+    """What a picture of the run needs: the world, the path, the expanded states."""
+    path = decode_path(observation.get("path"))
+    expanded = [e["x"] for e in observation.get("expansions", []) if isinstance(e.get("x"), list)]
+    return {"world": problem.name, "path": None if isinstance(path, str) else
+            [list(s) for s in path], "expanded": expanded, "expansions": len(expanded)}
+
+
 def _judge_no_path(observation: dict, what: str):
     blocked = solve_blocked(observation)
     if blocked:
         blocked.message += (" When the open set runs empty, solve() must return False "
                             "(Ch. 6, completeness).")
-        if blocked.evidence.get("raised") not in (None, "NotImplementedError"):
+        if blocked.evidence.get("raised") not in (None, "NotImplementedError",
+                                                  "ExpansionLimit"):
             blocked.naming(name_misconception(
                 "unreachable_exception", f"solve() raised {blocked.evidence['raised']} when "
                 "no path existed."))

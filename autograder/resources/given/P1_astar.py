@@ -168,6 +168,10 @@ class AStar(object):
         path = [self.x_goal]
         current = path[-1]
         while current != self.x_init:
+            if len(path) > len(self.came_from):
+                # Parents that loop back would make this walk endless.
+                raise RuntimeError("came_from has a cycle: following the parents from "
+                                   "x_goal never reaches x_init")
             path.append(self.came_from[current])
             current = path[-1]
         return list(reversed(path))

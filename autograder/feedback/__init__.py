@@ -1,0 +1,1 @@
+"""Per-student feedback: pictures of runs, feedback.md and feedback.html."""

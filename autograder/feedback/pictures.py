@@ -1,0 +1,73 @@
+"""Pictures of a run: the world, the student's path and expansions, the optimal path.
+
+Drawn with matplotlib's object API on the Agg canvas (no pyplot state, no
+display), returned as PNG bytes.
+"""
+
+from __future__ import annotations
+
+import io
+
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.patches import Rectangle
+
+from autograder.oracle import oracle_for
+from autograder.world import MARGIN_FRACTION, RectWorld
+
+
+def run_picture(world: RectWorld, path: list | None, expanded: list, title: str) -> bytes:
+    """PNG of one run on ``world``.
+
+    Parameters
+    ----------
+    world : RectWorld
+        The world of the case.
+    path : list of [x, y] or None
+        The path the submission returned.
+    expanded : list of [x, y]
+        The states it expanded, in order.
+    title : str
+        Shown above the picture.
+    """
+    oracle = oracle_for(world)
+    optimal = oracle.optimal_path()
+    figure = Figure(figsize=(5.2, 5.2), dpi=90)
+    FigureCanvasAgg(figure)
+    axes = figure.add_subplot(111, aspect="equal")
+    _draw_world(axes, world)
+    if expanded:
+        xs, ys = zip(*expanded, strict=True)
+        axes.scatter(xs, ys, s=6, color="#7a8ca3", alpha=0.6, zorder=2,
+                     label=f"your expansions ({len(expanded)})")
+    if optimal:
+        cost = oracle.optimal_cost()
+        axes.plot(*zip(*optimal, strict=True), color="#2e8b57", linewidth=3, alpha=0.6,
+                  linestyle="--", zorder=3, label=f"optimal path (cost {cost:.3f})")
+    if path:
+        cost = oracle.path_cost(path)
+        label = "your path" + (f" (cost {cost:.3f})" if cost is not None else " (not valid)")
+        axes.plot(*zip(*path, strict=True), color="#c0392b", linewidth=1.8, zorder=4,
+                  marker="o", markersize=2.5, label=label)
+    axes.scatter(*world.start, color="#1f77b4", s=50, zorder=5, label="start")
+    axes.scatter(*world.goal, color="#2ca02c", s=70, marker="*", zorder=5, label="goal")
+    axes.set_xlim(world.lo[0] - 0.2, world.hi[0] + 0.2)
+    axes.set_ylim(world.lo[1] - 0.2, world.hi[1] + 0.2)
+    axes.set_title(title, fontsize=10)
+    axes.legend(loc="upper center", bbox_to_anchor=(0.5, -0.06), ncol=2, fontsize=7,
+                frameon=False)
+    figure.tight_layout()
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png")
+    return buffer.getvalue()
+
+
+def _draw_world(axes, world: RectWorld) -> None:
+    dx, dy = world.width * MARGIN_FRACTION, world.height * MARGIN_FRACTION
+    axes.add_patch(Rectangle(world.lo, world.hi[0] - world.lo[0], world.hi[1] - world.lo[1],
+                             fill=False, edgecolor="black", linewidth=1))
+    for (x_lo, y_lo), (x_hi, y_hi) in world.obstacles:
+        axes.add_patch(Rectangle((x_lo - dx, y_lo - dy), x_hi - x_lo + 2 * dx,
+                                 y_hi - y_lo + 2 * dy, color="#f3c6a5", zorder=1))
+        axes.add_patch(Rectangle((x_lo, y_lo), x_hi - x_lo, y_hi - y_lo, color="#444444",
+                                 zorder=1))

@@ -1,0 +1,103 @@
+"""Write a student's feedback: feedback.md, feedback.html and the pictures.
+
+The page is one self-contained file (pictures embedded as base64 PNG, no
+scripts, no external assets), readable from disk without a server. The
+markdown holds the same text and links the pictures saved beside it.
+
+Visibility: with ``after_published``, hidden tests show only their name,
+points and pass/fail until grades are published; the Gradescope
+results.json carries the matching ``visibility`` field.
+"""
+
+from __future__ import annotations
+
+import base64
+from dataclasses import dataclass
+from pathlib import Path
+
+import jinja2
+import mistune
+
+from autograder.judge.rubric import GROUPS
+from autograder.judge.worlds import by_name
+
+from .pictures import run_picture
+
+VISIBILITIES = ("visible", "after_published")
+ALWAYS_PICTURED = "integration.hw2_simple"
+_markdown = mistune.create_markdown(escape=True, plugins=["table"])
+_templates = jinja2.Environment(
+    loader=jinja2.PackageLoader("autograder.feedback", "templates"),
+    autoescape=True, trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True)
+
+
+@dataclass
+class Shown:
+    """A test as the student sees it."""
+
+    name: str
+    stub: str
+    score: float
+    max_score: float
+    passed: bool
+    text: str  # markdown; empty when withheld
+    withheld: bool
+    picture: str | None  # file name under img/
+
+
+def shown_tests(record: dict, visibility: str) -> list[Shown]:
+    """The tests of a record, with hidden details withheld as the setting says."""
+    shown = []
+    for test in record["tests"]:
+        withheld = visibility == "after_published" and test.get("hidden", True)
+        passed = test["score"] >= test["max_score"]
+        shown.append(Shown(test["name"], test["stub"], test["score"], test["max_score"], passed,
+                           "" if withheld else test["output"], withheld, None))
+    return shown
+
+
+def pictures_for(record: dict, shown: list[Shown], folder: Path) -> None:
+    """Draw a PNG for each failed map case (and the HW2 run); note the file names."""
+    by_test = {t["name"]: t for t in record["tests"]}
+    for item in shown:
+        evidence = by_test[item.name].get("evidence") or {}
+        world = by_name(evidence.get("world", "")) if isinstance(evidence, dict) else None
+        wanted = item.name == ALWAYS_PICTURED or not item.passed
+        if item.withheld or world is None or not wanted:
+            continue
+        png = run_picture(world, evidence.get("path"), evidence.get("expanded") or [],
+                          f"{item.name} - {world.name}")
+        name = f"{item.name}.png"
+        (folder / "img").mkdir(parents=True, exist_ok=True)
+        (folder / "img" / name).write_bytes(png)
+        item.picture = name
+
+
+def stub_rows(record: dict) -> list[dict]:
+    """Score and maximum per stub, in rubric order."""
+    rows = []
+    for group in GROUPS:
+        tests = [t for t in record["tests"] if t["stub"] == group]
+        rows.append({"stub": group, "score": sum(t["score"] for t in tests),
+                     "max": sum(t["max_score"] for t in tests)})
+    return rows
+
+
+def write_feedback(folder: Path, record: dict, visibility: str = "visible") -> None:
+    """Write feedback.md, feedback.html and img/*.png for one student."""
+    if visibility not in VISIBILITIES:
+        raise ValueError(f"visibility must be one of {VISIBILITIES}, got {visibility!r}")
+    folder.mkdir(parents=True, exist_ok=True)
+    shown = shown_tests(record, visibility)
+    pictures_for(record, shown, folder)
+    context = {"record": record, "stubs": stub_rows(record), "tests": shown,
+               "groups": GROUPS, "visibility": visibility}
+    (folder / "feedback.md").write_text(_templates.get_template("feedback.md.j2")
+                                        .render(**context))
+    html = _templates.get_template("feedback.html.j2").render(
+        **context, markdown=_markdown, image=lambda name: _data_uri(folder / "img" / name))
+    (folder / "feedback.html").write_text(html)
+
+
+def _data_uri(path: Path) -> str:
+    return "data:image/png;base64," + base64.b64encode(path.read_bytes()).decode()

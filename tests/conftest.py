@@ -1,0 +1,6 @@
+"""Make tests/ importable as a root, so ``corpus`` is a package of the tests."""
+
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))

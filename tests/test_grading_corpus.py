@@ -1,0 +1,97 @@
+"""The grader on the sample-submission corpus: exact points, named misconceptions.
+
+Every variant of tests/corpus is graded once, through the real sandbox (warm
+probe servers, one forked child per run), and must lose exactly the tests
+its entry predicts, name exactly the misconception it declares (or none),
+and the correct variants must get full marks with nothing named.
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import ThreadPoolExecutor
+
+import pytest
+
+from autograder.judge.engine import grade_source
+from autograder.judge.misconceptions import CATALOGUE
+from autograder.judge.rubric import all_tests
+from autograder.sandbox.pool import ServerPool
+from corpus.materialize import source_of
+from corpus.variants import RUBRIC, VARIANTS
+
+BROKEN_STATUS = {
+    "syntax_error": "syntax_error", "missing_module": "import_error",
+    "no_astar_class": "missing_class", "no_solve": "missing_method", "sys_exit": "crashed",
+    "import_loop": "timeout", "skeleton": "ok",
+}
+
+
+@pytest.fixture(scope="module")
+def graded():
+    """Every variant's SubmissionResult, graded in one parallel batch."""
+    with ServerPool(2) as pool, ThreadPoolExecutor(2) as threads:
+        def grade(name):
+            return name, grade_source(name, source_of(name).encode(), runner=pool.run)
+
+        return dict(threads.map(grade, VARIANTS))
+
+
+def failed_tests(result) -> set[str]:
+    return {t.name for t in result.tests if t.score < t.max_score}
+
+
+def named(result) -> set[str]:
+    return {t.misconception["id"] for t in result.tests if t.misconception}
+
+
+def test_the_corpus_rubric_is_the_judges():
+    assert RUBRIC == {t.name: t.points for t in all_tests()}
+
+
+@pytest.mark.parametrize("name", sorted(VARIANTS))
+def test_variant_loses_exactly_its_predicted_tests(graded, name):
+    result = graded[name]
+    variant = VARIANTS[name]
+    assert failed_tests(result) == set(variant.fails), result.status
+    assert result.total == sum(RUBRIC.values()) - sum(RUBRIC[t] for t in variant.fails)
+
+
+@pytest.mark.parametrize("name", sorted(VARIANTS))
+def test_variant_names_its_misconception_and_no_other(graded, name):
+    variant = VARIANTS[name]
+    expected = {variant.misconception} if variant.misconception else set()
+    assert named(graded[name]) == expected
+    assert expected <= CATALOGUE.keys()
+
+
+@pytest.mark.parametrize("name", sorted(BROKEN_STATUS))
+def test_broken_submissions_get_their_status(graded, name):
+    assert graded[name].status == BROKEN_STATUS[name]
+    assert graded[name].message
+
+
+def test_correct_variants_get_full_marks_and_status_ok(graded):
+    for name, variant in VARIANTS.items():
+        if variant.kind == "correct":
+            assert graded[name].total == 100, name
+            assert graded[name].status == "ok", name
+
+
+def test_every_rubric_test_fails_on_a_variant_with_a_real_bug(graded):
+    bugs = [n for n, v in VARIANTS.items() if v.kind == "bug"]
+    for test in all_tests():
+        assert any(test.name in failed_tests(graded[n]) for n in bugs), test.name
+
+
+def test_every_bug_variant_loses_points(graded):
+    for name, variant in VARIANTS.items():
+        if variant.kind == "bug":
+            assert graded[name].total < 100, name
+
+
+def test_a_failed_test_says_what_was_expected(graded):
+    # Messages are the student's feedback: never a bare "wrong answer".
+    for name in ("diagonal_cost_one", "bfs_order", "four_connected", "unreachable_loop"):
+        for test in graded[name].tests:
+            if test.score < test.max_score:
+                assert len(test.output) > 60, (name, test.name, test.output)
