@@ -28,7 +28,8 @@ ALWAYS_PICTURED = "integration.hw2_simple"
 _markdown = mistune.create_markdown(escape=True, plugins=["table"])
 _templates = jinja2.Environment(
     loader=jinja2.PackageLoader("autograder.feedback", "templates"),
-    autoescape=True, trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True)
+    autoescape=jinja2.select_autoescape(["html.j2"]), trim_blocks=True, lstrip_blocks=True,
+    keep_trailing_newline=True)
 
 
 @dataclass
