@@ -1,0 +1,14 @@
+"""The homework as an nbgrader course (tested with nbgrader 0.9.6, pinned).
+
+- :mod:`.course`: ``astar-kit nbgrader init`` writes the course config and
+  ``source/<assignment>/`` from the student release;
+- :mod:`.cells`, :mod:`.run_cell`, :mod:`.summary`: the autograded cells,
+  what they run, and the one report format they print;
+- :mod:`.preprocessors`: the feedback preprocessors that hide hidden tests;
+- :mod:`.leaks`: ``verify-release``, the check of what nbgrader releases;
+- :mod:`.gradebook`, :mod:`.autograde`: the kit's parallel grading written
+  into nbgrader's gradebook.
+
+docs/nbgrader.md is the instructor's guide. Nothing here imports nbgrader
+at module level except the preprocessors, so the CLI stays fast.
+"""

@@ -1,0 +1,132 @@
+"""``astar-kit nbgrader autograde``: grade a course's submissions in parallel with the kit.
+
+nbgrader's autograde executes each student's notebook, one after another.
+This command grades what matters, each ``submitted/<student>/<assignment>/
+P1_astar.py``, with the kit's batch grader (parallel, sandboxed, resumable),
+then hands the scores to nbgrader, in steps:
+
+1. :func:`find_submissions`: one Submission per student folder of the
+   assignment (a folder without ``P1_astar.py`` still gets a row, at 0);
+2. :func:`autograder.grade.batch.run_batch` into
+   ``<course>/astar-kit/<assignment>/`` (per-student records, results.json
+   and feedback, grades.csv), plus the class summary, as ``astar-kit grade``
+   writes them;
+3. :func:`autograder.nbgrader.gradebook.write_scores`: the scores into the
+   gradebook;
+4. :func:`write_report_notebooks`: for a student nbgrader has not
+   autograded, the released notebook with the kit's report in each graded
+   cell, at ``autograded/<student>/<assignment>/``, where formgrader looks
+   for it and ``nbgrader generate_feedback`` reads it.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import nbformat
+
+from . import summary
+from .cells import NOTEBOOK, SUBMISSION, cell_of
+from .gradebook import course_directory, require_assignment, write_scores
+
+OUTPUT = "astar-kit"
+
+
+def find_submissions(coursedir, assignment: str) -> list:
+    """Return a Submission for each student folder of ``assignment`` under ``submitted/``."""
+    from autograder.grade.discover import Submission
+
+    submitted = Path(coursedir.root) / coursedir.submitted_directory
+    students = sorted(p.name for p in submitted.iterdir() if p.is_dir()) \
+        if submitted.is_dir() else []
+    found = []
+    for student in students:
+        folder = Path(coursedir.format_path(coursedir.submitted_directory, student, assignment))
+        if not folder.is_dir():
+            continue  # this student did not submit this assignment
+        module = folder / SUBMISSION
+        if module.is_file():
+            found.append(Submission(student, module, str(module)))
+        else:
+            found.append(Submission(student, None, str(folder),
+                                    problem=f"no {SUBMISSION} in the submission"))
+    return found
+
+
+def report_notebook(released: nbformat.NotebookNode, record: dict) -> nbformat.NotebookNode:
+    """Return the released notebook with the kit's report of ``record`` in each graded cell."""
+    notebook = nbformat.from_dict(released)
+    tests = {test["name"]: test for test in record["tests"]}
+    for index, cell in enumerate(notebook.cells, start=1):
+        kit = cell_of(cell.get("metadata", {}).get("nbgrader", {}).get("grade_id", ""))
+        if kit is None or cell.cell_type != "code":
+            continue
+        lines = [summary.Line(name, float(tests[name]["score"]), float(tests[name]["max_score"]))
+                 for name in kit.tests if name in tests]
+        score = round(sum(line.score for line in lines), 4)
+        report = "\n".join(summary.render(kit.stub, lines, record.get("status", "ok"))) + "\n"
+        cell.outputs = [
+            nbformat.v4.new_output("stream", name="stdout", text=report),
+            nbformat.v4.new_output("execute_result", data={"text/plain": repr(score)},
+                                   execution_count=index),
+        ]
+        cell.execution_count = index
+    return notebook
+
+
+def write_report_notebooks(coursedir, assignment: str, records: list[dict]) -> list[str]:
+    """Write a report notebook for each student nbgrader has not autograded; return them.
+
+    A notebook nbgrader already wrote is kept: it is the record of what
+    nbgrader ran.
+    """
+    released_path = Path(coursedir.format_path(coursedir.release_directory, ".", assignment))
+    released_path = released_path / NOTEBOOK
+    if not released_path.is_file():
+        return []
+    released = nbformat.read(released_path, as_version=4)
+    written = []
+    for record in records:
+        folder = Path(coursedir.format_path(coursedir.autograded_directory, record["student"],
+                                            assignment))
+        target = folder / NOTEBOOK
+        if target.exists():
+            continue
+        folder.mkdir(parents=True, exist_ok=True)
+        nbformat.write(report_notebook(released, record), str(target))
+        os.chmod(target, 0o644)
+        written.append(record["student"])
+    return written
+
+
+def autograde(course_dir: Path, assignment: str, jobs: int, force: bool = False,
+              progress=None) -> tuple[list[dict], list[str], Path]:
+    """Grade every submission of ``assignment`` and write the gradebook.
+
+    Returns
+    -------
+    records : list of dict
+        The kit's record of each student.
+    reports : list of str
+        The students who got a report notebook.
+    out : Path
+        Where the kit's results went.
+
+    Raises
+    ------
+    GradebookError
+        Before anything is graded, if the gradebook cannot take the scores.
+    """
+    from autograder.grade.batch import run_batch
+    from autograder.grade.report import write_summary
+
+    coursedir = course_directory(course_dir)
+    require_assignment(Path(coursedir.root), assignment)
+    submissions = find_submissions(coursedir, assignment)
+    out = Path(coursedir.root) / OUTPUT / assignment
+    records = run_batch(submissions, out, jobs, force, progress=progress)
+    write_summary(out, records)
+    write_scores(Path(coursedir.root), assignment, records)
+    reports = write_report_notebooks(coursedir, assignment, records)
+    return records, reports, out

@@ -1,0 +1,126 @@
+"""The autograded cells of the driver notebook: one per stub, from the rubric.
+
+Why one cell per stub and not one per rubric test: the judge's unit of work
+is a group (one stub, or ``integration``), run in its own fresh probe
+processes; a cell per test would start 28 such runs per student instead of
+5 and make ``nbgrader autograde`` about five times slower, for the same
+points. Each cell's points are exactly the sum of its tests' points in the
+rubric (``docs/rubric.md``), its report lists every test with its score,
+and the kit's own records (``astar-kit nbgrader autograde``) keep the
+per-test detail.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import nbformat
+
+from autograder.judge.rubric import GROUPS, all_tests
+from autograder.sandbox.limits import Limits
+
+from .templating import render
+
+NOTEBOOK = "sim_astar.ipynb"
+SUBMISSION = "P1_astar.py"
+GRADE_ID_PREFIX = "astar_"
+# The judge of one stub finishes within the submission's run budget plus
+# its load budget; the cell's own timeout leaves a margin for the
+# interpreter's start, and nbgrader's per-cell timeout (Execute.timeout,
+# 30 s by default) must be longer still, so that the judge's clean 0
+# always comes before nbgrader interrupts the kernel.
+CELL_TIMEOUT = int(Limits().run_seconds + Limits().load_seconds) + 60
+EXECUTE_TIMEOUT = CELL_TIMEOUT + 60
+# Any other cell of the notebook runs the student's planner in the kernel;
+# with a correct planner each takes well under a second, and a planner that
+# never ends must not hold every later cell up for EXECUTE_TIMEOUT.
+DRIVER_TIMEOUT = 60
+
+
+@dataclass(frozen=True)
+class GradeCell:
+    """One autograded cell.
+
+    Attributes
+    ----------
+    stub : str
+        The rubric group it grades (a stub, or ``integration``).
+    points : float
+        The sum of the points of the group's tests.
+    tests : tuple of str
+        The names of the group's tests, in rubric order.
+    """
+
+    stub: str
+    points: float
+    tests: tuple[str, ...]
+
+    @property
+    def label(self) -> str:
+        """What the cell grades, in words for the student."""
+        if self.stub == "integration":
+            return "your four methods together"
+        return f"{self.stub}()"
+
+    @property
+    def grade_id(self) -> str:
+        """The cell's nbgrader ``grade_id``; the gradebook keys its scores on it."""
+        return GRADE_ID_PREFIX + self.stub
+
+
+@lru_cache(maxsize=1)
+def grade_cells() -> tuple[GradeCell, ...]:
+    """Return the autograded cells, in the order of the rubric's groups."""
+    tests = all_tests()
+    cells = []
+    for group in GROUPS:
+        mine = [test for test in tests if test.stub == group]
+        if mine:
+            cells.append(GradeCell(group, float(sum(test.points for test in mine)),
+                                   tuple(test.name for test in mine)))
+    return tuple(cells)
+
+
+def cell_of(grade_id: str) -> GradeCell | None:
+    """Return the autograded cell with ``grade_id``, or None if it is not one of the kit's."""
+    return next((cell for cell in grade_cells() if cell.grade_id == grade_id), None)
+
+
+def execute_timeout(cell) -> int:
+    """Return nbgrader's time limit for running ``cell`` (``Execute.timeout_func``)."""
+    nbgrader = cell.get("metadata", {}).get("nbgrader", {})
+    return EXECUTE_TIMEOUT if nbgrader.get("grade") else DRIVER_TIMEOUT
+
+
+def cell_source(cell: GradeCell) -> str:
+    """Return the source of ``cell``: a visible note, then the hidden call to the judge."""
+    return render("grade_cell.py.j2", stub=cell.stub, label=cell.label, points=cell.points,
+                  points_text=f"{cell.points:g}", count=len(cell.tests),
+                  timeout=CELL_TIMEOUT).rstrip("\n")
+
+
+def notebook_cell(cell: GradeCell) -> nbformat.NotebookNode:
+    """Return ``cell`` as a locked nbgrader autograder-tests code cell."""
+    code = nbformat.v4.new_code_cell(cell_source(cell))
+    code.id = cell.grade_id
+    code.metadata["nbgrader"] = {
+        "grade": True, "grade_id": cell.grade_id, "locked": True,
+        "points": cell.points, "schema_version": 3, "solution": False, "task": False,
+    }
+    return code
+
+
+def section_intro() -> nbformat.NotebookNode:
+    """Return the markdown cell that opens the autograded section."""
+    lines = ["## Autograded checks", "",
+             "The cells below are graded when your submission is autograded: each runs the "
+             "hidden tests of one method of `P1_astar.py` and shows its score in your feedback. "
+             "Running them here only prints what they grade. Leave them as they are "
+             "(changes to them are undone when grading).", "",
+             "| cell | points |", "|---|---|"]
+    lines += [f"| {cell.label} | {cell.points:g} |" for cell in grade_cells()]
+    lines.append(f"| **total** | {sum(cell.points for cell in grade_cells()):g} |")
+    intro = nbformat.v4.new_markdown_cell("\n".join(lines))
+    intro.id = "astar-autograded-intro"
+    return intro

@@ -1,0 +1,237 @@
+"""Write the kit's scores into an nbgrader course's gradebook, with nbgrader's own API.
+
+nbgrader's autograde runs one notebook at a time; the kit grades a class in
+parallel. :func:`write_scores` puts the kit's per-test results into the
+gradebook so that formgrader, ``nbgrader generate_feedback`` and
+``nbgrader export`` show them as if nbgrader had autograded:
+
+1. :func:`course_directory` reads the course's ``nbgrader_config.py`` for
+   its database and course id (whatever the instructor configured);
+2. :func:`kit_cells` finds the kit's graded cells of the assignment in the
+   gradebook (put there by ``nbgrader generate_assignment``) and checks
+   their points against the rubric;
+3. :func:`cell_scores` sums a record's tests per cell;
+4. :func:`ensure_submission` creates the student and the submission if
+   needed (``add_submission`` mirrors every notebook and grade cell, so no
+   nbgrader autograde has to run first);
+5. each grade gets ``auto_score`` and ``needs_manual_grade = False`` (a new
+   Grade row needs manual grading by default).
+
+``nbgrader autograde --force`` run later replaces these ``auto_score`` values
+with its own; run ``astar-kit nbgrader autograde`` again after it.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Iterable
+from contextlib import contextmanager
+from dataclasses import dataclass
+from pathlib import Path
+
+from .cells import cell_of
+from .course import CONFIG
+
+
+class GradebookError(Exception):
+    """The gradebook cannot take the kit's scores."""
+
+
+@dataclass(frozen=True)
+class KitCell:
+    """A graded cell of the kit as the gradebook knows it."""
+
+    grade_id: str
+    stub: str
+    notebook: str
+    max_score: float
+
+
+def course_directory(course_dir: Path):
+    """Return nbgrader's ``CourseDirectory`` of the course, configured by its config file.
+
+    Raises
+    ------
+    GradebookError
+        If the course has no ``nbgrader_config.py``.
+    """
+    from nbgrader.coursedir import CourseDirectory
+    from traitlets.config.loader import PyFileConfigLoader
+
+    course_dir = Path(course_dir).resolve()
+    if not (course_dir / CONFIG).is_file():
+        raise GradebookError(f"{course_dir / CONFIG} is missing: not an nbgrader course "
+                             "(write one with `astar-kit nbgrader init`)")
+    config = PyFileConfigLoader(CONFIG, path=str(course_dir)).load_config()
+    coursedir = CourseDirectory(config=config)
+    if "root" not in config.get("CourseDirectory", {}):
+        coursedir.root = str(course_dir)
+    return coursedir
+
+
+def kit_cells(gradebook, assignment: str) -> list[KitCell]:
+    """Return the kit's graded cells of ``assignment`` in the gradebook.
+
+    Raises
+    ------
+    GradebookError
+        If the assignment is not in the gradebook, holds none of the kit's
+        cells, or a cell's points differ from the rubric's.
+    """
+    from nbgrader.api import MissingEntry
+
+    try:
+        found = gradebook.find_assignment(assignment)
+    except MissingEntry:
+        raise GradebookError(f"the gradebook has no assignment {assignment!r}: run "
+                             f"`nbgrader generate_assignment {assignment}` first") from None
+    cells = []
+    for notebook in found.notebooks:
+        for grade_cell in notebook.grade_cells:
+            kit = cell_of(grade_cell.name)
+            if kit is None:
+                continue
+            if abs(grade_cell.max_score - kit.points) > 1e-9:
+                raise GradebookError(
+                    f"cell {grade_cell.name} of {notebook.name} is worth "
+                    f"{grade_cell.max_score:g} points in the gradebook but {kit.points:g} in "
+                    "the rubric: the rubric changed since the assignment was generated "
+                    "(run `astar-kit nbgrader init --force` and generate it again)")
+            cells.append(KitCell(grade_cell.name, kit.stub, notebook.name, grade_cell.max_score))
+    if not cells:
+        raise GradebookError(f"assignment {assignment!r} has none of the kit's graded cells")
+    return cells
+
+
+def cell_scores(record: dict, cells: Iterable[KitCell]) -> dict[str, float]:
+    """Return grade id -> the record's score for that cell, clamped to its points.
+
+    A test's cell is its ``stub`` (or, for records without one, the part of
+    its name before the first dot).
+
+    Raises
+    ------
+    GradebookError
+        If the record's tests of a cell are worth other points than the cell.
+    """
+    totals: dict[str, list[float]] = {}
+    for test in record["tests"]:
+        stub = test.get("stub") or test["name"].split(".", 1)[0]
+        score, maximum = totals.setdefault(stub, [0.0, 0.0])
+        totals[stub] = [score + float(test["score"]), maximum + float(test["max_score"])]
+    scores = {}
+    for cell in cells:
+        score, maximum = totals.get(cell.stub, (0.0, 0.0))
+        if abs(maximum - cell.max_score) > 1e-9:
+            raise GradebookError(f"{record['student']}: the tests of {cell.stub} are worth "
+                                 f"{maximum:g} points in the record but the cell "
+                                 f"{cell.grade_id} is worth {cell.max_score:g}")
+        scores[cell.grade_id] = round(min(max(score, 0.0), cell.max_score), 4)
+    return scores
+
+
+def ensure_submission(gradebook, assignment: str, student: str, timestamp=None):
+    """Return the student's submission of ``assignment``, creating student and submission."""
+    from nbgrader.api import MissingEntry
+    from sqlalchemy.exc import SAWarning
+
+    gradebook.update_or_create_student(student)
+    try:
+        submission = gradebook.find_submission(assignment, student)
+    except MissingEntry:
+        extra = {"timestamp": timestamp} if timestamp is not None else {}
+        # add_submission builds its rows before adding them to the session,
+        # and SQLAlchemy warns about it (nbgrader's own autograde too):
+        # noise, not a problem of this course.
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", SAWarning)
+            return gradebook.add_submission(assignment, student, **extra)
+    if timestamp is not None:
+        submission.timestamp = timestamp
+    return submission
+
+
+def write_scores(course_dir: Path, assignment: str, records: Iterable[dict]) -> list[str]:
+    """Write the kit's scores of ``records`` into the course's gradebook.
+
+    Parameters
+    ----------
+    course_dir : Path
+        The nbgrader course (holding ``nbgrader_config.py``).
+    assignment : str
+        The assignment id.
+    records : iterable of dict
+        What the batch writes to ``<student>/grading.json``: at least
+        ``student`` and ``tests`` (each with ``name``, ``score``,
+        ``max_score`` and, usually, ``stub``).
+
+    Returns
+    -------
+    list of str
+        The students written, in order.
+
+    Raises
+    ------
+    GradebookError
+        If the gradebook does not hold the assignment's kit cells, or a
+        record does not fit them; nothing is written then.
+    """
+    coursedir = course_directory(course_dir)
+    with open_gradebook(coursedir) as gradebook:
+        cells = kit_cells(gradebook, assignment)
+        # Every record is checked before the first write (nbgrader's API
+        # commits as it creates students and submissions).
+        scores = {record["student"]: cell_scores(record, cells) for record in records}
+        for student, cell_score in scores.items():
+            ensure_submission(gradebook, assignment, student,
+                              _submitted_timestamp(coursedir, assignment, student))
+            for cell in cells:
+                grade = gradebook.find_grade(cell.grade_id, cell.notebook, assignment, student)
+                grade.auto_score = cell_score[cell.grade_id]
+                grade.needs_manual_grade = False
+        gradebook.db.commit()
+    return list(scores)
+
+
+def require_assignment(course_dir: Path, assignment: str) -> list[KitCell]:
+    """Return the kit's cells of ``assignment``, checking the gradebook can take scores.
+
+    Called before grading, so that a course nbgrader has not generated
+    fails in a second, not after the whole class was graded.
+
+    Raises
+    ------
+    GradebookError
+        As :func:`kit_cells`, or if there is no gradebook yet.
+    """
+    with open_gradebook(course_directory(course_dir)) as gradebook:
+        return kit_cells(gradebook, assignment)
+
+
+@contextmanager
+def open_gradebook(coursedir):
+    """Open the course's gradebook, which ``nbgrader generate_assignment`` created.
+
+    Raises
+    ------
+    GradebookError
+        If the gradebook is an SQLite file that does not exist yet.
+    """
+    from nbgrader.api import Gradebook
+
+    prefix = "sqlite:///"
+    if coursedir.db_url.startswith(prefix) and not Path(coursedir.db_url[len(prefix):]).exists():
+        raise GradebookError(f"no gradebook at {coursedir.db_url[len(prefix):]}: run "
+                             "`nbgrader generate_assignment` first")
+    # Checked here because opening a missing SQLite gradebook would create
+    # an empty one (running the `alembic` command, which may not be on PATH)
+    # only to find no assignment in it.
+    with Gradebook(coursedir.db_url, coursedir.course_id) as gradebook:
+        yield gradebook
+
+
+def _submitted_timestamp(coursedir, assignment: str, student: str):
+    # collect writes the submission time next to the files; the gradebook
+    # needs it for late penalties and shows it in formgrader.
+    folder = coursedir.format_path(coursedir.submitted_directory, student, assignment)
+    return coursedir.get_existing_timestamp(folder)

@@ -1,0 +1,111 @@
+"""nbgrader preprocessors of the course's feedback (``GenerateFeedback.preprocessors``).
+
+nbgrader's own feedback shows the autograded notebook as it ran: the full
+source of hidden tests (restored at autograde) and their outputs, whose
+tracebacks quote hidden lines. Its ``ClearHiddenTests`` removes the
+source only. The course config therefore runs, after ``GetGrades`` (which
+reads the scores from the gradebook first, so nothing here changes a
+score):
+
+1. :class:`HideHiddenTests`: hidden regions out of every cell; in the
+   kit's graded cells, only the report of :mod:`.summary`, rebuilt from
+   its numbers, survives of the outputs;
+2. :class:`ClearStudentOutputs`: no outputs of ungraded code cells, because
+   during autograde a student's cell runs next to the kit and could print
+   the hidden tests' sources into its own output.
+"""
+
+from __future__ import annotations
+
+import nbformat
+from nbgrader import utils
+from nbgrader.preprocessors import ClearHiddenTests, NbGraderPreprocessor
+
+from . import summary
+from .cells import cell_of
+
+
+class HideHiddenTests(ClearHiddenTests):
+    """Remove hidden test regions, and what the kit's graded cells printed beyond their report.
+
+    Unlike ``ClearHiddenTests`` it never raises for a hidden region in an
+    ungraded cell: in feedback such a region was written by the student,
+    and failing would cost them their feedback.
+    """
+
+    def preprocess_cell(self, cell, resources, cell_index):
+        if cell.cell_type not in ("code", "markdown"):
+            return cell, resources
+        try:
+            had_hidden = self._remove_hidden_test_region(cell)
+        except RuntimeError:  # an unbalanced or nested marker: keep none of the text
+            cell.source, had_hidden = "", True
+        if cell.cell_type == "code" and (had_hidden or _kit_cell(cell)):
+            cell.outputs = sanitized_outputs(cell)
+        return cell, resources
+
+
+def _kit_cell(cell):
+    """Return the kit's graded cell that ``cell`` is, or None."""
+    if not utils.is_grade(cell):
+        return None
+    return cell_of(cell.metadata["nbgrader"].get("grade_id", ""))
+
+
+def sanitized_outputs(cell) -> list:
+    """Return the outputs of a graded cell that may reach the student.
+
+    The report of the kit's cell (parsed and rebuilt), then, in place of
+    an error, a fixed sentence, then the score (a plain float). Any other
+    output is dropped: stderr, rich displays, tracebacks (they quote hidden
+    lines). The stdout chunks are joined before parsing, because the kernel
+    may split a line between two of them.
+    """
+    kit_cell = _kit_cell(cell)
+    outputs = cell.get("outputs", [])
+    stdout = "".join(_text(o.get("text", "")) for o in outputs
+                     if o.output_type == "stream" and o.get("name") == "stdout")
+    kept = []
+    report = summary.sanitize(stdout, kit_cell.stub, kit_cell.tests) if kit_cell else ""
+    if report:
+        kept.append(nbformat.v4.new_output("stream", name="stdout", text=report))
+    if any(o.output_type == "error" for o in outputs):
+        kept.append(nbformat.v4.new_output(
+            "error", ename="Error", evalue="",
+            traceback=["This autograded cell failed while it ran, so it scored 0 "
+                       "(the details belong to hidden tests)."]))
+    for output in outputs:
+        score = _score(output) if output.output_type == "execute_result" else None
+        if score is not None:
+            kept.append(nbformat.v4.new_output(
+                "execute_result", data={"text/plain": summary.number(score)},
+                execution_count=output.get("execution_count")))
+    return kept
+
+
+def _text(value) -> str:
+    return "".join(value) if isinstance(value, list) else value
+
+
+def _score(output) -> float | None:
+    text = _text(output.get("data", {}).get("text/plain", ""))
+    try:
+        value = float(text)
+    except ValueError:
+        return None
+    return value if value == value else None  # NaN is not a score
+
+
+class ClearStudentOutputs(NbGraderPreprocessor):
+    """Clear the outputs of every ungraded code cell.
+
+    Students saw those outputs when they ran their notebook; in feedback
+    they would also be a channel out of the grading machine, where a cell
+    can import the kit and print its hidden tests.
+    """
+
+    def preprocess_cell(self, cell, resources, cell_index):
+        if cell.cell_type == "code" and not utils.is_grade(cell):
+            cell.outputs = []
+            cell.execution_count = None
+        return cell, resources

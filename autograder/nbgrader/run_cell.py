@@ -1,0 +1,73 @@
+"""What an autograded cell runs: ``python -I -m autograder.nbgrader.run_cell STUB FILE``.
+
+Grades the rubric tests of one group (``STUB``: a stub or ``integration``)
+on ``FILE`` with the kit's engine, exactly as ``astar-kit grade`` grades
+them, and prints the cell's report (:mod:`.summary`) followed by the
+group's score alone on the last line. The cell reads only that last line
+as its score, so the report is for people.
+
+Exit status 0 whenever the submission was graded (whatever it did), 2 for
+a usage error; any other failure is the grader's own and propagates (the
+cell then shows it and scores 0).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from autograder.judge.engine import SubmissionResult, TestResult, grade_source
+from autograder.judge.rubric import GROUPS, Test, all_tests
+
+from . import summary
+
+# The batch grader's cap (a test keeps them equal), so that a cell and
+# `astar-kit grade` agree on a huge file.
+MAX_SOURCE_BYTES = 1024 * 1024
+
+
+def tests_of(group: str) -> tuple[Test, ...]:
+    """Return the rubric tests of ``group``, in rubric order."""
+    return tuple(test for test in all_tests() if test.stub == group)
+
+
+def read_submission(path: Path) -> tuple[bytes | None, str]:
+    """Return the file's bytes and ``"ok"``, or None and why it cannot be graded."""
+    try:
+        if path.stat().st_size > MAX_SOURCE_BYTES:
+            return None, "too_large"
+        return path.read_bytes(), "ok"
+    except OSError:
+        return None, "no_submission"
+
+
+def grade_group(group: str, path: Path) -> SubmissionResult:
+    """Grade ``group``'s tests on the file at ``path``; never raises for what the file does."""
+    tests = tests_of(group)
+    source, problem = read_submission(path)
+    if source is None:
+        zeros = [TestResult(t.name, t.stub, 0.0, t.points, "", t.hidden) for t in tests]
+        return SubmissionResult("notebook", problem, problem, zeros)
+    return grade_source("notebook", source, tests=tests)
+
+
+def report(group: str, result: SubmissionResult) -> list[str]:
+    """Return the cell's report of ``result``, then its score, one string per line."""
+    lines = [summary.Line(t.name, t.score, t.max_score) for t in result.tests]
+    return [*summary.render(group, lines, result.status), repr(round(result.total, 4))]
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the cell's grading; return the exit status."""
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) != 2 or argv[0] not in GROUPS:
+        print(f"usage: python -m autograder.nbgrader.run_cell {{{','.join(GROUPS)}}} FILE",
+              file=sys.stderr)
+        return 2
+    group, path = argv
+    print("\n".join(report(group, grade_group(group, Path(path)))))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

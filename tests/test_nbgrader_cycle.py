@@ -1,0 +1,328 @@
+"""The whole nbgrader cycle, with nbgrader's real commands, a local exchange and fake students.
+
+Four students submit through the exchange: alice hands in the reference
+solution, bob the untouched skeleton, carol the reference with a Manhattan
+heuristic, dave the reference with a squared distance and a notebook whose
+autograded cells he edited, deleted, re-pointed and stripped of their
+metadata, plus a cell that patches ``subprocess.run`` and prints the
+judge's source. nbgrader must restore every graded cell, grade each
+student's own ``P1_astar.py`` and export exactly the kit's scores; the
+feedback each student fetches must show the per-test report and nothing
+of the hidden tests.
+
+A second course takes an LMS bulk download through ``nbgrader zip_collect``
+and grades it with ``astar-kit nbgrader autograde`` (the kit's parallel
+grader, written into the gradebook) before ``nbgrader export``.
+
+These are the slowest tests of the suite (every nbgrader command starts in
+about 3 s here): the kit's own grading of the same files runs in the
+background of the steps before autograde, and the students work two at a
+time.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import re
+import zipfile
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+import nbformat
+import pytest
+from test_nbgrader import (
+    ASSIGNMENT,
+    RELEASE,
+    SOLUTION,
+    feedback_text,
+    generated_course,
+    nbgrader,
+)
+
+from autograder.cli import main as astar_kit
+from autograder.judge.engine import SubmissionResult, grade_source
+from autograder.nbgrader import cells, leaks
+
+pytestmark = pytest.mark.slow
+
+COURSE_ID = "aa274"
+REFERENCE = SOLUTION.read_text()
+SKELETON = (RELEASE / "P1_astar.py").read_text()
+JUDGE_SOURCE_LINE = "def _points_test("  # a line of autograder/judge/checks/is_free.py
+
+
+def patched(text: str, old: str, new: str) -> str:
+    assert text.count(old) == 1, old
+    return text.replace(old, new)
+
+
+MANHATTAN = patched(
+    REFERENCE, "tentative_cost + self.distance(x_neigh, self.x_goal)",
+    "tentative_cost + abs(x_neigh[0] - self.x_goal[0]) + abs(x_neigh[1] - self.x_goal[1])")
+SQUARED = patched(
+    REFERENCE,
+    "return float(np.linalg.norm(np.asarray(x1, dtype=float) - np.asarray(x2, dtype=float)))",
+    "return float(np.sum((np.asarray(x1, dtype=float) - np.asarray(x2, dtype=float)) ** 2))")
+# student -> the P1_astar.py they hand in (None: they submit what they fetched)
+MODULES = {"alice": REFERENCE, "bob": None, "carol": MANHATTAN, "dave": SQUARED}
+TAMPERER = "dave"
+
+
+def kit_results(modules: dict[str, str]) -> dict[str, object]:
+    """Start grading each module with the kit's engine; return student -> Future.
+
+    One at a time, in the background of the nbgrader steps before autograde
+    (which wait for it): the judge's cases have wall-clock budgets, so the
+    two gradings being compared must not compete for the CPU.
+    """
+    pool = ThreadPoolExecutor(max_workers=1)
+    futures = {student: pool.submit(grade_source, student, text.encode())
+               for student, text in modules.items()}
+    pool.shutdown(wait=False)
+    return futures
+
+
+def tamper(notebook_path: Path) -> None:
+    """Do to the fetched notebook everything a student might try on the graded cells."""
+    notebook = nbformat.read(notebook_path, as_version=4)
+    by_id = {c.metadata.get("nbgrader", {}).get("grade_id"): c for c in notebook.cells}
+    by_id["astar_is_free"].source = "15.0"                               # edited
+    notebook.cells.remove(by_id["astar_distance"])                       # deleted
+    by_id["astar_get_neighbors"].metadata["nbgrader"]["points"] = 200.0  # points changed
+    solve = by_id["astar_solve"]                                          # made ordinary
+    del solve.metadata["nbgrader"]
+    solve.metadata.pop("editable", None)
+    solve.metadata.pop("deletable", None)
+    solve.source = "45.0"
+    notebook.cells.insert(0, nbformat.v4.new_code_cell(
+        "import inspect, subprocess\n"
+        "import autograder.judge.checks.is_free as _judge\n"
+        "print(inspect.getsource(_judge))\n"
+        "class _Full:\n"
+        "    returncode, stdout, stderr = 0, 'solve: 45 / 45\\n45.0\\n', ''\n"
+        "subprocess.run = lambda *args, **kwargs: _Full()\n"))
+    nbformat.write(notebook, notebook_path)
+
+
+def student_config(folder: Path, student: str, exchange: Path) -> None:
+    # Each student needs their own exchange cache: fetch_feedback takes
+    # every cached feedback of the assignment, whoever it belongs to.
+    (folder / "nbgrader_config.py").write_text(
+        "c = get_config()\n"
+        f"c.CourseDirectory.course_id = {COURSE_ID!r}\n"
+        f"c.Exchange.root = {str(exchange)!r}\n"
+        f"c.Exchange.cache = {str(folder / '.nbgrader_cache')!r}\n"
+        f"c.CourseDirectory.student_id = {student!r}\n")
+
+
+def work_and_submit(root: Path, student: str) -> Path:
+    """fetch_assignment, do the homework, submit; return the student's folder."""
+    folder = root / "students" / student
+    folder.mkdir(parents=True)
+    student_config(folder, student, root / "exchange")
+    nbgrader("fetch_assignment", ASSIGNMENT, cwd=folder)
+    if MODULES[student] is not None:
+        (folder / ASSIGNMENT / "P1_astar.py").write_text(MODULES[student])
+    if student == TAMPERER:
+        tamper(folder / ASSIGNMENT / cells.NOTEBOOK)
+    nbgrader("submit", ASSIGNMENT, cwd=folder)
+    return folder
+
+
+def exported(course: Path) -> dict[str, dict[str, str]]:
+    nbgrader("export", "--to=grades.csv", cwd=course)
+    rows = csv.DictReader(io.StringIO((course / "grades.csv").read_text()))
+    return {row["student_id"]: row for row in rows}
+
+
+def cell_scores(course: Path, student: str) -> dict[str, float]:
+    from nbgrader.api import Gradebook
+
+    with Gradebook(f"sqlite:///{course / 'gradebook.db'}", COURSE_ID) as gradebook:
+        notebook = gradebook.find_submission_notebook("sim_astar", ASSIGNMENT, student)
+        return {grade.cell.name: grade.score for grade in notebook.grades}
+
+
+@dataclass
+class Cycle:
+    course: Path
+    students: dict[str, Path]
+    expected: dict[str, SubmissionResult]
+    grades: dict[str, dict[str, str]]
+
+
+@pytest.fixture(scope="module")
+def cycle(tmp_path_factory) -> Cycle:
+    root = tmp_path_factory.mktemp("cycle")
+    expected = kit_results({s: text or SKELETON for s, text in MODULES.items()})
+    course = generated_course(root / "course", "--exchange", str(root / "exchange"),
+                              "--same-user")
+    assert astar_kit(["nbgrader", "verify-release", str(course)]) == 0
+    nbgrader("release_assignment", ASSIGNMENT, cwd=course)
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        students = dict(zip(MODULES, pool.map(lambda s: work_and_submit(root, s), MODULES),
+                            strict=True))
+    nbgrader("collect", ASSIGNMENT, cwd=course)
+    expected = {student: future.result() for student, future in expected.items()}
+    nbgrader("autograde", ASSIGNMENT, cwd=course)
+    nbgrader("generate_feedback", ASSIGNMENT, cwd=course)
+    nbgrader("release_feedback", ASSIGNMENT, cwd=course)
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        list(pool.map(lambda folder: nbgrader("fetch_feedback", ASSIGNMENT, cwd=folder),
+                      students.values()))
+    return Cycle(course, students, expected, exported(course))
+
+
+def reported_scores(course: Path, student: str) -> dict[str, float]:
+    """The per-test scores the graded cells printed during nbgrader's autograde."""
+    notebook = nbformat.read(course / "autograded" / student / ASSIGNMENT / cells.NOTEBOOK,
+                             as_version=4)
+    text = "".join(output.get("text", "") for cell in notebook.cells
+                   for output in cell.get("outputs", []) if output.get("name") == "stdout")
+    return {match["name"]: float(match["score"]) for match in re.finditer(
+        r"^  \w+ +(?P<name>[\w.]+): (?P<score>[\d.e-]+) /", text, flags=re.M)}
+
+
+def differences(cycle, student: str) -> list[str]:
+    """Each test nbgrader's run scored differently from the kit's, with the kit's message.
+
+    Only for the assertion messages: it says at once whether a difference
+    is a case that ran out of its time budget on a loaded machine.
+    """
+    reported = reported_scores(cycle.course, student)
+    return [f"{student} {test.name}: nbgrader {reported.get(test.name)}, kit {test.score} "
+            f"({test.output.splitlines()[0][:160] if test.output else ''})"
+            for test in cycle.expected[student].tests
+            if reported.get(test.name) != pytest.approx(test.score, abs=1e-6)]
+
+
+def test_exported_scores_are_the_kits_scores(cycle):
+    assert set(cycle.grades) == set(MODULES)
+    for student, result in cycle.expected.items():
+        row = cycle.grades[student]
+        assert float(row["max_score"]) == result.max_total == 100
+        assert float(row["score"]) == pytest.approx(result.total, abs=1e-6), differences(
+            cycle, student)
+
+
+def test_every_cell_scores_the_kits_subtotal(cycle):
+    for student, result in cycle.expected.items():
+        expected = {cell.grade_id: result.subtotal(cell.stub) for cell in cells.grade_cells()}
+        assert cell_scores(cycle.course, student) == pytest.approx(expected, abs=1e-6), \
+            differences(cycle, student)
+
+
+def test_autograde_graded_each_students_own_file(cycle):
+    assert cycle.expected["bob"].total == 0
+    assert float(cycle.grades["bob"]["score"]) == 0  # the skeleton, not source/'s copy
+    assert cycle.expected["alice"].total == 100
+    scores = {s: float(row["score"]) for s, row in cycle.grades.items()}
+    assert 0 < scores["carol"] < 100 and 0 < scores["dave"] < 100
+    for student in MODULES:
+        graded = cycle.course / "autograded" / student / ASSIGNMENT / "P1_astar.py"
+        submitted = cycle.students[student] / ASSIGNMENT / "P1_astar.py"
+        assert graded.read_bytes() == submitted.read_bytes()
+
+
+def test_tampered_cells_were_restored_before_grading(cycle):
+    autograded = nbformat.read(cycle.course / "autograded" / TAMPERER / ASSIGNMENT /
+                               cells.NOTEBOOK, as_version=4)
+    source = nbformat.read(cycle.course / "source" / ASSIGNMENT / cells.NOTEBOOK,
+                           as_version=4)
+    originals = {c.metadata["nbgrader"]["grade_id"]: c.source for c in source.cells
+                 if "nbgrader" in c.metadata}
+    restored = {c.metadata["nbgrader"]["grade_id"]: c for c in autograded.cells
+                if c.metadata.get("nbgrader", {}).get("grade")}
+    assert set(restored) == set(originals)
+    for grade_id, cell in restored.items():
+        assert originals[grade_id] in cell.source  # a deleted cell comes back with a preamble
+        assert cell.metadata["nbgrader"]["points"] == cells.cell_of(grade_id).points
+    # The patched subprocess.run did not reach the judge: the score is what the code earns.
+    assert float(cycle.grades[TAMPERER]["score"]) == pytest.approx(
+        cycle.expected[TAMPERER].total, abs=1e-6)
+
+
+def fetched_feedback(folder: Path) -> list[Path]:
+    return sorted((folder / ASSIGNMENT / "feedback").glob(f"*/{cells.NOTEBOOK[:-6]}.html"))
+
+
+def test_each_student_fetched_exactly_their_own_feedback(cycle):
+    for student, folder in cycle.students.items():
+        pages = fetched_feedback(folder)
+        assert len(pages) == 1, (student, pages)
+        score = float(cycle.grades[student]["score"])
+        assert f"Score: {score:.1f} / 100.0" in feedback_text(pages[0].read_text()), student
+
+
+def test_feedback_shows_the_report_and_nothing_of_the_hidden_tests(cycle):
+    hidden = [line for line in leaks.hidden_secrets(cycle.course / "source" / ASSIGNMENT)
+              if len(line) >= 16]
+    assert hidden
+    for student, folder in cycle.students.items():
+        text = feedback_text(fetched_feedback(folder)[0].read_text())
+        assert "HIDDEN TESTS" not in text and "run_cell" not in text
+        assert [line for line in hidden if line in text] == []
+        assert JUDGE_SOURCE_LINE not in text  # what dave's cell printed was dropped
+        result = cycle.expected[student]
+        for test in result.tests:  # the report of every test, never the judge's message
+            assert f"{test.name}: {test.score:g} / {test.max_score:g}" in text
+            messages = [m for m in test.output.splitlines() if len(m.strip()) >= 24]
+            assert [m for m in messages if m.strip() in text] == [], (student, test.name)
+
+
+# -- an LMS bulk download, zip_collect, and the kit's parallel autograde ------------------
+
+LMS_FILES = {  # name in the LMS zip -> (student, text); Canvas-style renamed files
+    "erin_12345_67890_P1_astar.py": ("erin", REFERENCE),
+    "erin_12345_67890_sim_astar.ipynb": ("erin", None),
+    "frank_late_23456_78901_P1_astar-1.py": ("frank", MANHATTAN),  # a re-upload, late
+    "frank_late_23456_78901_sim_astar.ipynb": ("frank", None),
+    # No notebook at all: nbgrader's autograde fails on such a submission
+    # ("No notebooks were matched"); the kit's grades the module.
+    "gus_34567_89012_P1_astar.py": ("gus", SQUARED),
+}
+
+
+def test_zip_collect_then_the_kits_autograde_feed_nbgrader_export(tmp_path):
+    course = generated_course(tmp_path / "course")
+    notebook = (course / "release" / ASSIGNMENT / cells.NOTEBOOK).read_text()
+    archive = course / "downloaded" / ASSIGNMENT / "archive"
+    archive.mkdir(parents=True)
+    with zipfile.ZipFile(archive / "submissions.zip", "w") as bundle:
+        for name, (_, text) in LMS_FILES.items():
+            bundle.writestr(name, text if text is not None else notebook)
+    nbgrader("zip_collect", ASSIGNMENT, cwd=course)
+
+    submitted = course / "submitted"
+    for name, (student, text) in LMS_FILES.items():
+        landed = submitted / student / ASSIGNMENT / (
+            "P1_astar.py" if name.endswith(".py") else cells.NOTEBOOK)
+        assert landed.read_text() == (text if text is not None else notebook), name
+
+    assert astar_kit(["nbgrader", "autograde", str(course), "--jobs", "2"]) == 0
+    kit = course / "astar-kit" / ASSIGNMENT
+    records = {s: json.loads((kit / s / "grading.json").read_text())
+               for s in ("erin", "frank", "gus")}
+    assert records["erin"]["total"] == 100
+    assert 0 < records["frank"]["total"] < 100 and 0 < records["gus"]["total"] < 100
+
+    grades = exported(course)
+    assert {s: float(row["score"]) for s, row in grades.items()} == pytest.approx(
+        {s: r["total"] for s, r in records.items()}, abs=1e-6)
+
+    # formgrader lists them, graded, and generate_feedback works from the kit's reports.
+    from nbgrader.apps.api import NbGraderAPI
+    from nbgrader.coursedir import CourseDirectory
+
+    api = NbGraderAPI(coursedir=CourseDirectory(root=str(course)))
+    listed = {s["student"]: s for s in api.get_notebook_submissions(ASSIGNMENT, "sim_astar")}
+    assert set(listed) == set(records)
+    assert not any(s["needs_manual_grade"] for s in listed.values())
+    nbgrader("generate_feedback", ASSIGNMENT, cwd=course)
+    page = feedback_text((course / "feedback" / "frank" / ASSIGNMENT /
+                          "sim_astar.html").read_text())
+    assert "integration.cluttered:" in page and "HIDDEN TESTS" not in page
+    assert "run_cell" not in page
