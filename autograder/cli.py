@@ -16,7 +16,13 @@ COMMANDS = {
     "release": ("autograder.release.command", "build the student release from solutions/"),
     "compare": ("autograder.compare.command",
                 "compare Dijkstra, A*, weighted A* and greedy on a map"),
-    "grade": ("autograder.grade.command", "grade submissions and write grades.csv and results"),
+    "grade": ("autograder.grade.command",
+              "grade a class (folders, nbgrader, LMS zip) into grades, results and a summary"),
+    "gradescope-bundle": ("autograder.gradescope.command",
+                          "build the autograder zip for Gradescope"),
+    "rubric": ("autograder.judge.rubric_command", "print the grading rubric (docs/rubric.md)"),
+    "nbgrader": ("autograder.nbgrader.command",
+                 "run the homework as an nbgrader course: init, verify-release, autograde"),
 }
 
 

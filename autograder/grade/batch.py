@@ -2,99 +2,42 @@
 
 A student whose finished record is already in the folder, for the same file
 and the same rubric, is skipped unless ``force`` is set; every other student
-is graded and written as soon as they are done. grades.csv is then rebuilt
-from the records, so a batch interrupted at any point and run again ends
-with exactly one row per student.
+is graded and written as soon as they are done. The class files (grades.csv,
+tests.csv) are then rebuilt from the records, so a batch interrupted at any
+point and run again ends with exactly one row per student.
+
+On an interrupt (Ctrl-C, SIGTERM) the batch stops at once: nothing more is
+written (a student whose runs were cut short would otherwise be saved with
+wrong scores), every probe process is killed, and the interrupt propagates.
 """
 
 from __future__ import annotations
 
-import hashlib
 import sys
-import time
+import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
-from autograder import __version__
-from autograder.judge.engine import Runner, SubmissionResult, grade_source
-from autograder.judge.rubric import GROUPS, all_tests
+from autograder.judge.engine import Runner
 from autograder.sandbox.limits import Limits
 from autograder.sandbox.pool import ServerPool
 from autograder.sandbox.runner import run_request
 
-from .discover import Submission
-from .outputs import atomic_write, grades_csv, read_record, write_student
+from . import reap
+from .outputs import read_record, write_class_files, write_student
+from .records import digest, grade_one, rubric_version, source_of
+from .submission import Submission
 
-MAX_SOURCE_BYTES = 1024 * 1024
-
-
-def rubric_version() -> str:
-    """A fingerprint of the rubric: names and points of every test."""
-    text = "|".join(f"{t.name}:{t.points}" for t in all_tests()) + __version__
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
+Progress = Callable[[Submission, "dict | None"], None]
 
 
-def source_of(submission: Submission) -> tuple[bytes | None, str | None]:
-    """The submission's bytes, or the reason it has none."""
-    if submission.path is None:
-        return None, submission.problem
-    try:
-        size = submission.path.stat().st_size
-        if size > MAX_SOURCE_BYTES:
-            return None, f"{submission.path.name} is {size} bytes; the limit is 1 MiB"
-        return submission.path.read_bytes(), None
-    except OSError as error:
-        return None, f"cannot read {submission.path}: {error.strerror}"
+class Interrupted(BaseException):
+    """Raised in a grading thread once the batch is stopping.
 
-
-def record_of(submission: Submission, source: bytes | None, result: SubmissionResult,
-              seconds: float) -> dict:
-    """The plain-data record of one graded student."""
-    return {
-        "student": submission.student,
-        "origin": submission.origin,
-        "note": submission.note,
-        "source_sha256": hashlib.sha256(source).hexdigest() if source is not None else None,
-        "rubric": rubric_version(),
-        "status": result.status,
-        "message": result.message,
-        "total": round(result.total, 4),
-        "max": result.max_total,
-        "subtotals": {group: round(result.subtotal(group), 4) for group in GROUPS},
-        "tests": [{
-            "name": t.name, "stub": t.stub, "score": t.score, "max_score": t.max_score,
-            "output": t.output, "hidden": t.hidden, "evidence": t.evidence,
-            "misconception": t.misconception,
-        } for t in result.tests],
-        "seconds": round(seconds, 3),
-    }
-
-
-def no_submission_result(student: str, problem: str) -> SubmissionResult:
-    """A result with every test at 0 for a student with nothing to grade."""
-    from autograder.judge.engine import TestResult
-
-    tests = [TestResult(t.name, t.stub, 0.0, t.points, f"Not graded: {problem}.", t.hidden)
-             for t in all_tests()]
-    return SubmissionResult(student, "no_submission", problem, tests)
-
-
-def grade_one(submission: Submission, limits: Limits, runner: Runner = run_request) -> dict:
-    """Grade one submission and return its record (never raises for the student)."""
-    started = time.monotonic()
-    source, problem = source_of(submission)
-    if source is None:
-        result = no_submission_result(submission.student, problem)
-    else:
-        try:
-            result = grade_source(submission.student, source, limits, runner=runner)
-        except Exception as error:  # noqa: BLE001 - the grader's fault, but keep the row
-            result = no_submission_result(submission.student,
-                                          f"the grader failed ({type(error).__name__}: "
-                                          f"{error})")
-            result.status = "grader_error"
-    return record_of(submission, source, result, time.monotonic() - started)
+    A BaseException, so that ``grade_one``'s guard (which turns the grader's
+    own errors into a ``grader_error`` row) does not save a half-graded student.
+    """
 
 
 def is_done(out: Path, submission: Submission) -> bool:
@@ -103,48 +46,88 @@ def is_done(out: Path, submission: Submission) -> bool:
     if record is None:
         return False
     source, _ = source_of(submission)
-    digest = hashlib.sha256(source).hexdigest() if source is not None else None
-    return record.get("source_sha256") == digest and record.get("rubric") == rubric_version()
+    return (record.get("source_sha256") == digest(source)
+            and record.get("rubric") == rubric_version()
+            and record.get("duplicate_of") == submission.duplicate_of)
+
+
+def pending(submissions: list[Submission], out: Path, force: bool) -> list[Submission]:
+    """The submissions a run must grade (all of them with ``force``)."""
+    return [s for s in submissions if force or not is_done(out, s)]
 
 
 def run_batch(submissions: list[Submission], out: Path, jobs: int, force: bool,
-              limits: Limits | None = None,
-              progress: Callable[[Submission, dict | None], None] | None = None,
-              warm: bool = True) -> list[dict]:
+              limits: Limits | None = None, progress: Progress | None = None,
+              warm: bool = True, visibility: str = "visible") -> list[dict]:
     """Grade every submission not already done; return all records, sorted.
 
     With ``warm`` (the default) each job has a warm probe server that forks
     one child per run; without it every run starts a fresh interpreter.
+    ``progress(submission, record)`` is called per student as they finish
+    (``record`` None: skipped, already graded). ``visibility`` is that of
+    hidden tests in results.json and the feedback pages (``visible`` or
+    ``after_published``).
     """
     limits = limits or Limits()
     out.mkdir(parents=True, exist_ok=True)
-    todo = [s for s in submissions if force or not is_done(out, s)]
-    for submission in submissions:
-        if submission not in todo and progress:
-            progress(submission, None)
+    todo = pending(submissions, out, force)
+    if progress:
+        for submission in submissions:
+            if submission not in todo:
+                progress(submission, None)
     if todo:
-        _grade_all(todo, out, jobs, limits, progress, warm)
+        _grade_all(todo, out, jobs, limits, progress, warm, visibility)
+    records = collect(out, submissions)
+    write_class_files(out, records)
+    return records
+
+
+def collect(out: Path, submissions: list[Submission]) -> list[dict]:
+    """The records of ``submissions``, sorted by student."""
     records = [read_record(out, s.student) for s in submissions]
     missing = [s.student for s, r in zip(submissions, records, strict=True) if r is None]
     if missing:  # cannot happen unless the folder is changed under us; say so loudly
         print(f"astar-kit: no record for {', '.join(missing)}", file=sys.stderr)
-    records = [r for r in records if r is not None]
-    atomic_write(out / "grades.csv", grades_csv(records))
-    return sorted(records, key=lambda r: r["student"])
+    return sorted((r for r in records if r is not None), key=lambda r: r["student"])
 
 
-def _grade_all(todo, out: Path, jobs: int, limits: Limits, progress, warm: bool) -> None:
+def _grade_all(todo: list[Submission], out: Path, jobs: int, limits: Limits,
+               progress: Progress | None, warm: bool, visibility: str) -> None:
     jobs = max(1, min(jobs, len(todo)))
+    spare = frozenset(reap.children())  # a host process's own children are not ours
+    stop = threading.Event()
     servers = ServerPool(jobs) if warm else None
-    runner = servers.run if servers else run_request
+    runner = _stoppable(servers.run if servers else run_request, stop)
+    executor = ThreadPoolExecutor(max_workers=jobs, thread_name_prefix="astar-grade")
     try:
-        with ThreadPoolExecutor(max_workers=jobs) as pool:
-            futures = {pool.submit(grade_one, s, limits, runner): s for s in todo}
-            for future in as_completed(futures):
-                record = future.result()
-                write_student(out, record)
-                if progress:
-                    progress(futures[future], record)
+        futures = {executor.submit(grade_one, s, limits, runner): s for s in todo}
+        # Records are written here, in the main thread, and only here: once an
+        # interrupt leaves this loop, nothing else reaches the disk.
+        for future in as_completed(futures):
+            record = future.result()
+            write_student(out, record, visibility)
+            if progress:
+                progress(futures[future], record)
+    except BaseException:
+        stop.set()
+        reap.kill_descendants(spare)  # in-flight runs end now, as crashes nobody saves
+        executor.shutdown(wait=True, cancel_futures=True)
+        reap.kill_descendants(spare)  # and the servers the pool started to replace them
+        raise
     finally:
+        executor.shutdown(wait=True, cancel_futures=True)
         if servers:
             servers.close()
+
+
+def _stoppable(runner: Runner, stop: threading.Event) -> Runner:
+    """``runner`` that refuses to start, or to return, once ``stop`` is set."""
+    def run(source: bytes, request: dict, limits: Limits):
+        if stop.is_set():
+            raise Interrupted
+        outcome = runner(source, request, limits)
+        if stop.is_set():
+            raise Interrupted
+        return outcome
+
+    return run

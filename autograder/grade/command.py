@@ -4,41 +4,170 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
+import tempfile
+from contextlib import contextmanager
 from pathlib import Path
+
+EPILOG = """\
+What SUBMISSION can be (any mix, several at once):
+  a .py file               one student: the LMS login if the name matches an LMS
+                           pattern, else the folder's name for a P1_astar.py,
+                           else the file's stem
+  a student folder         holds a P1_astar.py at any depth (the shallowest wins)
+  a class folder           student folders, LMS-renamed files and .py files
+  an nbgrader tree         submitted/<student>/<assignment>/P1_astar.py, or the
+                           course folder holding submitted/; the student id is the
+                           nbgrader student; --assignment picks one of several
+  a .zip                   any of the above, zipped (read safely: no path
+                           traversal, size caps, __MACOSX skipped)
+
+LMS bulk downloads (files renamed after the student; --lms-pattern replaces these):
+  Canvas       <login>_<id>_<subid>_P1_astar.py   <login>_LATE_<id>_<subid>_P1_astar.py
+  Moodle       <Full Name>_<id>_assignsubmission_file_P1_astar.py
+  Blackboard   <Assignment>_<login>_attempt_<YYYY-MM-DD-hh-mm-ss>_P1_astar.py
+  The uploaded name may carry the suffix an LMS adds on re-upload:
+  P1_astar-1.py, P1_astar (2).py.
+
+Every student gets a row in grades.csv: `no_submission` when there is nothing
+to grade (an empty folder, no P1_astar.py), `duplicate` (graded as <id>~2) when
+two submissions map to the same id. Rerunning resumes: finished students are
+skipped unless --force. See docs/instructor-grading.md.
+"""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.formatter_class = argparse.RawDescriptionHelpFormatter
+    parser.epilog = EPILOG
     parser.add_argument("submissions", nargs="+", metavar="SUBMISSION",
-                        help="a P1_astar.py, a student folder, or a folder of student folders")
+                        help="a P1_astar.py, a student or class folder, an nbgrader "
+                             "submitted/ tree or an LMS zip (see below)")
     parser.add_argument("--out", required=True, type=Path, metavar="DIR",
-                        help="where grades.csv and the per-student results go")
+                        help="where grades.csv, tests.csv, summary.html and the "
+                             "per-student results go")
     parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1, metavar="N",
-                        help="submissions graded at once (default: all cores)")
+                        help="submissions graded at once (default: all cores, here "
+                             f"{os.cpu_count() or 1})")
     parser.add_argument("--force", action="store_true",
                         help="regrade students whose results are already in DIR")
+    parser.add_argument("--assignment", metavar="NAME",
+                        help="the nbgrader assignment to grade, when the tree holds several")
+    parser.add_argument("--lms-pattern", action="append", metavar="REGEX",
+                        help="an LMS file-name regex with a group (?P<student>...), matched "
+                             "at the start of the name; repeat for several; replaces the "
+                             "defaults below")
+    parser.add_argument("--visibility", choices=("visible", "after_published"),
+                        default="visible",
+                        help="hidden tests in results.json and feedback pages: shown now "
+                             "(visible, the default) or once grades are published; "
+                             "use --force to rewrite pages already written")
+    parser.add_argument("--list", action="store_true",
+                        help="only list the students found and where, then stop")
 
 
 def run(args: argparse.Namespace) -> int:
-    from .batch import run_batch
     from .discover import InputError, discover
-    from .progress import reporter
 
     if args.jobs < 1:
-        print("astar-kit grade: --jobs must be at least 1", file=sys.stderr)
-        return 2
-    try:
-        submissions = discover(args.submissions)
-    except InputError as error:
-        print(f"astar-kit grade: {error}", file=sys.stderr)
-        return 2
+        return _fail("--jobs must be at least 1")
+    with tempfile.TemporaryDirectory(prefix="astar-kit-inputs-") as scratch:
+        try:
+            found = discover(args.submissions, args.assignment, args.lms_pattern,
+                             Path(scratch))
+        except InputError as error:
+            return _fail(str(error))
+        for warning in found.warnings:
+            print(f"astar-kit grade: {warning}", file=sys.stderr)
+        if args.list:
+            _print_list(found.submissions)
+            return 0
+        return _grade(args, found.submissions)
+
+
+def _grade(args: argparse.Namespace, submissions) -> int:
+    from . import reap
+    from .batch import pending, run_batch
+    from .progress import reporter
+    from .report import write_summary
+
     try:
         args.out.mkdir(parents=True, exist_ok=True)
     except OSError as error:
-        print(f"astar-kit grade: cannot create {args.out}: {error.strerror}", file=sys.stderr)
-        return 2
-    with reporter(len(submissions)) as progress:
-        records = run_batch(submissions, args.out, args.jobs, args.force, progress=progress)
-    graded = sum(1 for r in records if r["status"] != "no_submission")
-    print(f"graded {graded} of {len(records)} submissions; grades in {args.out / 'grades.csv'}")
+        return _fail(f"cannot create {args.out}: {error.strerror}")
+    todo = pending(submissions, args.out, args.force)
+    print(f"{_found_line(submissions)}; {len(todo)} to grade, "
+          f"{len(submissions) - len(todo)} already graded (skipped)", file=sys.stderr)
+    spare = frozenset(reap.children())
+    try:
+        with _sigterm_interrupts(), reporter(len(submissions)) as progress:
+            records = run_batch(submissions, args.out, args.jobs, args.force,
+                                progress=progress, visibility=args.visibility)
+    except KeyboardInterrupt:
+        reap.kill_descendants(spare)  # a safety net: the batch has already done this
+        done = _saved(args.out, submissions)
+        print(f"astar-kit grade: interrupted; {done} of {len(submissions)} students are "
+              f"graded and saved in {args.out}; run the same command again to resume",
+              file=sys.stderr)
+        return 130
+    summary = write_summary(args.out, records)
+    _print_ending(args.out, records, summary)
     return 0
+
+
+def _saved(out: Path, submissions) -> int:
+    """How many of ``submissions`` have a finished record in ``out``."""
+    from .batch import is_done
+
+    return sum(1 for s in submissions if is_done(out, s))
+
+
+def _found_line(submissions) -> str:
+    empty = sum(1 for s in submissions if s.path is None)
+    duplicates = sum(1 for s in submissions if s.duplicate_of)
+    extra = [f"{empty} with no file" if empty else "",
+             f"{duplicates} duplicate" if duplicates else ""]
+    extra = [e for e in extra if e]
+    return f"found {len(submissions)} students" + (f" ({', '.join(extra)})" if extra else "")
+
+
+def _print_list(submissions) -> None:
+    width = max(len(s.student) for s in submissions)
+    for s in sorted(submissions, key=lambda s: s.student):
+        status = "no_submission" if s.path is None else (
+            "duplicate" if s.duplicate_of else "found")
+        detail = s.problem or s.note or ""
+        print(f"{s.student:<{width}}  {status:<13}  {s.origin}" + (f"  ({detail})"
+                                                                  if detail else ""))
+    print(_found_line(submissions))
+
+
+def _print_ending(out: Path, records: list[dict], summary: Path) -> None:
+    attention = [r for r in records if r["status"] != "ok"]
+    print(f"graded {len(records)} students; {len(attention)} need attention"
+          + (": " + ", ".join(f"{r['student']} ({r['status']})" for r in attention[:8])
+             + (", ..." if len(attention) > 8 else "") if attention else ""))
+    print(f"grades:   {out / 'grades.csv'}  (per test: {out / 'tests.csv'})")
+    print(f"summary:  {summary}")
+
+
+@contextmanager
+def _sigterm_interrupts():
+    """Let SIGTERM stop a batch the way Ctrl-C does (cleanly, resumable)."""
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    try:
+        previous = signal.signal(signal.SIGTERM, interrupt)
+    except ValueError:  # not the main thread: leave signals alone
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _fail(message: str) -> int:
+    print(f"astar-kit grade: {message}", file=sys.stderr)
+    return 2

@@ -1,113 +1,127 @@
 """Find the submissions in what the instructor points the grader at.
 
-Accepted, per argument:
+Accepted, per argument (see ``docs/instructor-grading.md``):
 
-- a ``.py`` file: one submission; the student id is the file's folder name
-  when the file is called ``P1_astar.py``, else the file's stem;
-- a folder that holds a ``P1_astar.py`` (at any depth): one student, named
-  after the folder;
-- a folder of such folders: one student per subfolder.
+- a ``.py`` file: one submission; the student id is the LMS login when the
+  file name matches an LMS pattern, else the folder name when the file is a
+  ``P1_astar.py``, else the file's stem;
+- a ``.zip``: read safely (:mod:`.archive`), then treated as the folder it holds;
+- a folder holding a ``P1_astar.py``: one student, named after the folder;
+- an nbgrader ``submitted/`` tree or course folder (:mod:`.layouts`);
+- a folder of student folders and/or LMS-renamed files (:mod:`.layouts`).
 
-Nothing is dropped: a student folder without a ``P1_astar.py`` still yields
-a :class:`Submission` (with ``path=None`` and a ``problem``), so it gets a
-row in grades.csv.
+Nothing is dropped: a student without a gradable file still yields a
+:class:`Submission` (``path=None`` and a ``problem``), and two submissions
+that map to the same id both get a row, the second flagged as a duplicate.
 """
 
 from __future__ import annotations
 
-import re
-from dataclasses import dataclass, replace
+import tempfile
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-FILENAME = "P1_astar.py"
-IGNORED_DIRS = {"__MACOSX", ".ipynb_checkpoints", "__pycache__", ".git"}
+from .archive import extract_zip
+from .layouts import Layout, from_folder, single_file
+from .lms import compile_patterns
+from .submission import InputError, Submission
+
+__all__ = ["Discovery", "InputError", "Submission", "discover"]
 
 
-class InputError(Exception):
-    """An argument the grader cannot read at all (the run stops)."""
-
-
-@dataclass(frozen=True)
-class Submission:
-    """One student's hand-in.
+@dataclass
+class Discovery:
+    """What :func:`discover` found.
 
     Attributes
     ----------
-    student : str
-        The id shown in every report (safe as a folder name).
-    path : Path or None
-        The ``P1_astar.py`` to grade; None when there is none.
-    origin : str
-        Where it was found, for the instructor.
-    problem : str or None
-        Why it cannot be graded, when it cannot.
-    note : str or None
-        Something the instructor should know (a renamed duplicate id).
+    submissions : list of Submission
+        One per row of grades.csv, ids unique.
+    warnings : list of str
+        Things skipped on the way (unsafe zip members, stray files).
     """
 
-    student: str
-    path: Path | None
-    origin: str
-    problem: str | None = None
-    note: str | None = None
+    submissions: list[Submission]
+    warnings: list[str] = field(default_factory=list)
 
 
-def safe_id(name: str) -> str:
-    """A student id usable as a folder name: keep letters, digits, . _ -"""
-    cleaned = re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._")
-    return cleaned or "student"
+def discover(arguments: list[str], assignment: str | None = None,
+             lms_patterns: list[str] | None = None,
+             workspace: Path | None = None) -> Discovery:
+    """Return every submission found under ``arguments``, ids made unique.
 
+    Parameters
+    ----------
+    arguments : list of str
+        Files, folders and zips, as given on the command line.
+    assignment : str, optional
+        The nbgrader assignment to grade (needed when a tree holds several).
+    lms_patterns : list of str, optional
+        Regexes with a ``student`` group, replacing the default LMS patterns.
+    workspace : Path, optional
+        Where zips are extracted; a temporary folder if not given (then the
+        caller must keep the returned paths alive no longer than that folder).
 
-def discover(arguments: list[str]) -> list[Submission]:
-    """Return every submission found under ``arguments``, ids made unique."""
+    Raises
+    ------
+    InputError
+        When an argument cannot be read at all.
+    """
+    layout = Layout(patterns=compile_patterns(lms_patterns), assignment=assignment)
+    workspace = Path(workspace or tempfile.mkdtemp(prefix="astar-kit-inputs-"))
     found: list[Submission] = []
-    for argument in arguments:
-        found.extend(_from_argument(Path(argument)))
-    return _unique(found)
+    for index, argument in enumerate(arguments):
+        found.extend(_from_argument(Path(argument), layout, workspace / f"zip{index}"))
+    return Discovery(_unique(found), layout.warnings)
 
 
-def _from_argument(path: Path) -> list[Submission]:
+def _from_argument(path: Path, layout: Layout, scratch: Path) -> list[Submission]:
     if not path.exists():
         raise InputError(f"{path}: no such file or folder")
-    if path.is_file():
-        if path.suffix != ".py":
-            raise InputError(f"{path}: not a Python file (expected a P1_astar.py)")
-        name = path.parent.name if path.name == FILENAME else path.stem
-        return [Submission(safe_id(name or path.stem), path, str(path))]
-    if not path.is_dir():
-        raise InputError(f"{path}: neither a file nor a folder")
-    if (path / FILENAME).is_file():
-        return [_student_folder(path)]
-    children = sorted(p for p in path.iterdir() if p.is_dir() and p.name not in IGNORED_DIRS)
-    files = sorted(p for p in path.iterdir() if p.is_file() and p.suffix == ".py")
-    if not children and not files:
-        raise InputError(f"{path}: empty folder, no submissions in it")
-    return [_student_folder(child) for child in children] + [
-        Submission(safe_id(p.stem), p, str(p)) for p in files]
+    if path.is_dir():
+        return from_folder(path, layout, top=True)
+    if path.suffix.lower() == ".zip":
+        return _from_zip(path, layout, scratch)
+    if path.suffix == ".py":
+        return [single_file(path, layout)]
+    raise InputError(f"{path}: not a .py file, a .zip or a folder")
 
 
-def _student_folder(folder: Path) -> Submission:
-    student = safe_id(folder.name)
-    candidates = sorted(
-        (p for p in folder.rglob(FILENAME) if not IGNORED_DIRS & set(p.parts)),
-        key=lambda p: (len(p.parts), str(p)))
-    if not candidates:
-        return Submission(student, None, str(folder),
-                          f"no {FILENAME} in the folder {folder.name}/")
-    return Submission(student, candidates[0], str(candidates[0]))
+def _from_zip(path: Path, layout: Layout, scratch: Path) -> list[Submission]:
+    root = extract_zip(path, scratch, layout.warnings)
+    # A zip of one student's files is named after the zip, not the scratch folder.
+    found = from_folder(root, layout, top=True, label=path.name if root == scratch else None)
+    # Origins name the zip and the member, not the scratch folder.
+    prefix = str(scratch) + "/"
+    return [replace(s, origin=s.origin.replace(prefix, f"{path}:", 1)) for s in found]
 
 
 def _unique(found: list[Submission]) -> list[Submission]:
-    """Rename clashing ids ``id~2``, ``id~3`` and say so in ``note``."""
-    seen: dict[str, int] = {}
-    result = []
+    """Keep the first submission of each id; flag the others ``id~2``, ``id~3``.
+
+    Every duplicate is still graded (so nothing is lost) under its own row,
+    with status ``duplicate`` and a message naming both files, and the first
+    one carries a note, so the instructor decides which counts.
+    """
+    groups: dict[str, list[Submission]] = {}
     for submission in found:
-        count = seen.get(submission.student, 0) + 1
-        seen[submission.student] = count
-        if count > 1:
-            renamed = f"{submission.student}~{count}"
-            submission = replace(submission, student=renamed, note=(
-                f"another submission already had the id {submission.student!r}; this one "
-                f"({submission.origin}) is graded as {renamed}"))
-        result.append(submission)
+        groups.setdefault(submission.student, []).append(submission)
+    result = []
+    for student, group in groups.items():
+        first = group[0]
+        if len(group) > 1:
+            others = ", ".join(f"{s.origin} (graded as {student}~{n})"
+                               for n, s in enumerate(group[1:], start=2))
+            first = replace(first, note=_join(first.note, f"the id {student!r} has other "
+                                                          f"submissions too: {others}"))
+        result.append(first)
+        for n, other in enumerate(group[1:], start=2):
+            result.append(replace(other, student=f"{student}~{n}", duplicate_of=student,
+                                  note=_join(other.note, f"duplicate: {other.origin} maps to "
+                                                         f"the id {student!r} like "
+                                                         f"{first.origin}")))
     return result
+
+
+def _join(note: str | None, more: str) -> str:
+    return more if not note else f"{note}; {more}"

@@ -1,4 +1,4 @@
-"""Write the grader's files: per-student results and the class grades.csv.
+"""Write the grader's data files: per-student results, grades.csv and tests.csv.
 
 Every file is written atomically (a temporary file renamed into place), so
 an interrupted batch never leaves a half-written result: a student either
@@ -18,6 +18,8 @@ from autograder.judge.rubric import GROUPS
 
 CSV_COLUMNS = ("student", "total", "max", *GROUPS, "status")
 RECORD = "grading.json"
+GRADES = "grades.csv"
+MATRIX = "tests.csv"
 
 
 def atomic_write(path: Path, data: str | bytes) -> None:
@@ -41,21 +43,29 @@ def dumps(value) -> str:
     return json.dumps(value, indent=2, sort_keys=True, ensure_ascii=False) + "\n"
 
 
-def gradescope_results(record: dict) -> dict:
-    """Gradescope's results.json for one student record."""
+def gradescope_results(record: dict, visibility: str = "visible") -> dict:
+    """Gradescope's results.json for one student record.
+
+    With ``visibility="after_published"``, hidden tests are shown to the
+    student only once grades are published (as in the feedback pages).
+    """
     tests = [{
         "name": t["name"], "score": t["score"], "max_score": t["max_score"],
         "output": t["output"], "output_format": "md", "tags": [t["stub"]],
-        "visibility": t.get("visibility", "visible"),
+        "visibility": ("after_published" if visibility == "after_published"
+                       and t.get("hidden", True) else "visible"),
     } for t in record["tests"]]
     return {"score": record["total"], "output": record["message"], "output_format": "md",
             "tests": tests}
 
 
-def write_student(out: Path, record: dict) -> None:
-    """Write a student's results.json, then the record that marks them done."""
+def write_student(out: Path, record: dict, visibility: str = "visible") -> None:
+    """Write a student's results.json and feedback, then the record that marks them done."""
+    from autograder.feedback.report import write_feedback
+
     folder = out / record["student"]
-    atomic_write(folder / "results.json", dumps(gradescope_results(record)))
+    atomic_write(folder / "results.json", dumps(gradescope_results(record, visibility)))
+    write_feedback(folder, record, visibility)
     atomic_write(folder / RECORD, dumps(record))
 
 
@@ -78,6 +88,34 @@ def grades_csv(records: list[dict]) -> str:
         writer.writerow([record["student"], _number(record["total"]),
                          _number(record["max"]), *subtotals, record["status"]])
     return buffer.getvalue()
+
+
+def tests_csv(records: list[dict]) -> str:
+    """tests.csv: one row per student, one column per rubric test (its score)."""
+    names = test_names(records)
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(("student", *names))
+    for record in sorted(records, key=lambda r: r["student"]):
+        scores = {t["name"]: t["score"] for t in record["tests"]}
+        writer.writerow([record["student"],
+                         *(_number(scores[n]) if n in scores else "" for n in names)])
+    return buffer.getvalue()
+
+
+def test_names(records: list[dict]) -> list[str]:
+    """Every test name in the records, in rubric order (first seen first)."""
+    names: dict[str, None] = {}
+    for record in records:
+        for test in record["tests"]:
+            names.setdefault(test["name"], None)
+    return list(names)
+
+
+def write_class_files(out: Path, records: list[dict]) -> None:
+    """Rebuild grades.csv and tests.csv from the records."""
+    atomic_write(out / GRADES, grades_csv(records))
+    atomic_write(out / MATRIX, tests_csv(records))
 
 
 def _number(value: float) -> str:

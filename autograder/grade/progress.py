@@ -7,12 +7,18 @@ from contextlib import contextmanager
 
 
 @contextmanager
-def reporter(total: int):
-    """Yield ``progress(submission, record_or_None)``; None means skipped (done before)."""
-    if sys.stderr.isatty():
+def reporter(total: int, stream=None):
+    """Yield ``progress(submission, record_or_None)``; None means skipped (done before).
+
+    On a terminal this is a tqdm bar; in a log (CI, a pipe, a file) it is
+    one line per student, with the message when the student was not graded
+    normally, so the log alone tells what happened.
+    """
+    stream = stream or sys.stderr
+    if stream.isatty():
         from tqdm import tqdm
 
-        with tqdm(total=total, unit="student", file=sys.stderr) as bar:
+        with tqdm(total=total, unit="student", file=stream) as bar:
             def tick(submission, record):
                 bar.set_postfix_str(submission.student)
                 bar.update(1)
@@ -25,8 +31,17 @@ def reporter(total: int):
     def line(submission, record):
         nonlocal done
         done += 1
-        what = ("already graded, skipped" if record is None else
-                f"{record['total']:g}/{record['max']:g} {record['status']}")
-        print(f"[{done}/{total}] {submission.student}: {what}", file=sys.stderr, flush=True)
+        print(f"[{done}/{total}] {submission.student}: {describe(record)}", file=stream,
+              flush=True)
 
     yield line
+
+
+def describe(record: dict | None) -> str:
+    """One student's outcome in a few words."""
+    if record is None:
+        return "already graded, skipped"
+    text = f"{record['total']:g}/{record['max']:g} {record['status']}"
+    if record["status"] != "ok":
+        text += f" ({record['message']})"
+    return text

@@ -1,0 +1,110 @@
+"""Grade one submission into its record: the plain data every report reads.
+
+A record (``<student>/grading.json``) holds the scores, the per-test
+messages and evidence, where the file came from, its hash and the rubric's
+fingerprint (so a rerun knows whether it is still valid) and the seconds it
+took. Every submission gets one, whatever it did.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import time
+
+from autograder import __version__
+from autograder.judge.engine import Runner, SubmissionResult, TestResult, grade_source
+from autograder.judge.rubric import GROUPS, all_tests
+from autograder.sandbox.limits import Limits
+from autograder.sandbox.runner import run_request
+
+from .submission import Submission
+
+MAX_SOURCE_BYTES = 1024 * 1024
+
+
+def rubric_version() -> str:
+    """A fingerprint of the rubric: names and points of every test."""
+    text = "|".join(f"{t.name}:{t.points}" for t in all_tests()) + __version__
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def source_of(submission: Submission) -> tuple[bytes | None, str | None]:
+    """The submission's bytes, or the reason it has none."""
+    if submission.path is None:
+        return None, submission.problem
+    try:
+        size = submission.path.stat().st_size
+        if size > MAX_SOURCE_BYTES:
+            return None, f"{submission.path.name} is larger than the 1 MiB limit"
+        return submission.path.read_bytes(), None
+    except OSError as error:
+        return None, f"cannot read {submission.path}: {error.strerror}"
+
+
+def digest(source: bytes | None) -> str | None:
+    """The hash a record keeps of the graded bytes (None: nothing was graded)."""
+    return hashlib.sha256(source).hexdigest() if source is not None else None
+
+
+def grade_one(submission: Submission, limits: Limits, runner: Runner = run_request) -> dict:
+    """Grade one submission and return its record (never raises for the student)."""
+    started = time.monotonic()
+    source, problem = source_of(submission)
+    if source is None:
+        result = empty_result(submission.student, "no_submission", problem)
+    else:
+        try:
+            result = grade_source(submission.student, source, limits, runner=runner)
+        except Exception as error:  # noqa: BLE001 - the grader's fault, but keep the row
+            result = empty_result(submission.student, "grader_error",
+                                  f"the grader failed ({type(error).__name__}: {error})")
+    return record_of(submission, source, result, time.monotonic() - started)
+
+
+def empty_result(student: str, status: str, problem: str) -> SubmissionResult:
+    """A result with every test at 0, for a student with nothing to grade."""
+    tests = [TestResult(t.name, t.stub, 0.0, t.points, f"Not graded: {problem}.", t.hidden)
+             for t in all_tests()]
+    return SubmissionResult(student, status, problem, tests)
+
+
+def record_of(submission: Submission, source: bytes | None, result: SubmissionResult,
+              seconds: float) -> dict:
+    """The plain-data record of one graded student."""
+    status, message = result.status, result.message
+    if submission.duplicate_of is not None:
+        status, message = "duplicate", f"{submission.note}. Graded anyway: {message}"
+    return {
+        "student": submission.student,
+        "origin": submission.origin,
+        "note": submission.note,
+        "duplicate_of": submission.duplicate_of,
+        "source_sha256": digest(source),
+        "rubric": rubric_version(),
+        "status": status,
+        "message": message,
+        "total": round(result.total, 4),
+        "max": result.max_total,
+        "subtotals": {group: round(result.subtotal(group), 4) for group in GROUPS},
+        "tests": [_test_record(t) for t in result.tests],
+        "seconds": round(seconds, 3),
+    }
+
+
+def _test_record(test: TestResult) -> dict:
+    return {
+        "name": test.name, "stub": test.stub, "score": test.score,
+        "max_score": test.max_score, "output": test.output, "hidden": test.hidden,
+        "evidence": test.evidence,
+        "misconception": _plain(getattr(test, "misconception", None)),
+    }
+
+
+def _plain(value):
+    """A misconception as plain data, whether the judge gives a dict or a dataclass."""
+    if value is None or isinstance(value, dict):
+        return value
+    if dataclasses.is_dataclass(value):
+        return dataclasses.asdict(value)
+    return {key: getattr(value, key, None) for key in ("id", "title", "chapter")}

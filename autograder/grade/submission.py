@@ -1,0 +1,56 @@
+"""What one found submission is: the record discovery hands to the grader."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+FILENAME = "P1_astar.py"
+# What an LMS or a browser makes of P1_astar.py on a re-upload or a second
+# download: P1_astar-1.py, P1_astar (2).py, p1_astar.py.
+RENAMED = re.compile(r"p1_astar(?:-\d+| ?\(\d+\))?\.py", re.IGNORECASE)
+IGNORED_DIRS = {"__MACOSX", ".ipynb_checkpoints", "__pycache__", ".git"}
+
+
+class InputError(Exception):
+    """An argument the grader cannot read at all (the run stops)."""
+
+
+@dataclass(frozen=True)
+class Submission:
+    """One student's hand-in.
+
+    Attributes
+    ----------
+    student : str
+        The id shown in every report (safe as a folder name).
+    path : Path or None
+        The ``P1_astar.py`` to grade; None when there is none.
+    origin : str
+        Where it was found, for the instructor.
+    problem : str or None
+        Why it cannot be graded, when it cannot (its row says ``no_submission``).
+    note : str or None
+        Something the instructor should know (another file was also found...).
+    duplicate_of : str or None
+        The id this submission clashed with (its row says ``duplicate``).
+    """
+
+    student: str
+    path: Path | None
+    origin: str
+    problem: str | None = None
+    note: str | None = None
+    duplicate_of: str | None = None
+
+
+def safe_id(name: str) -> str:
+    """A student id usable as a folder name: keep letters, digits, . _ -"""
+    cleaned = re.sub(r"[^A-Za-z0-9._-]+", "_", name).strip("._")
+    return cleaned or "student"
+
+
+def is_submission_name(name: str) -> bool:
+    """True for ``P1_astar.py`` and the names an LMS gives it on re-upload."""
+    return name == FILENAME or RENAMED.fullmatch(name) is not None

@@ -1,0 +1,1 @@
+"""Gradescope: the autograder zip (``astar-kit gradescope-bundle``) and what runs in it."""

@@ -1,0 +1,33 @@
+"""``astar-kit gradescope-bundle --out autograder.zip [--wheelhouse DIR]``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--out", type=Path, default=Path("autograder.zip"), metavar="ZIP",
+                        help="the zip to write (default: autograder.zip)")
+    parser.add_argument("--wheelhouse", type=Path, metavar="DIR",
+                        help="ship the dependency wheels in DIR too, so that setup.sh "
+                             "installs without PyPI (make it with: pip download numpy "
+                             "matplotlib networkx jinja2 tqdm -d DIR --only-binary=:all: "
+                             "--python-version 3.10 --platform manylinux2014_x86_64)")
+
+
+def run(args: argparse.Namespace) -> int:
+    from .bundle import build_bundle
+
+    if args.wheelhouse is not None and not args.wheelhouse.is_dir():
+        print(f"astar-kit gradescope-bundle: {args.wheelhouse}: no such folder",
+              file=sys.stderr)
+        return 2
+    names = build_bundle(args.out, args.wheelhouse)
+    print(f"wrote {args.out}: {', '.join(n for n in names if not n.startswith('wheels/'))}"
+          + (f" and {sum(n.startswith('wheels/') for n in names)} dependency wheels"
+             if args.wheelhouse else ""))
+    print("upload it as the autograder of a Gradescope programming assignment "
+          "(base image: Ubuntu 22.04 or later)")
+    return 0

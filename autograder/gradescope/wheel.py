@@ -1,0 +1,96 @@
+"""Build a wheel of the kit from the files of the installed package.
+
+Gradescope's ``setup.sh`` installs the kit from this wheel: a wheel installs
+without building anything (no setuptools, no network), which a source tree
+cannot promise. The kit is pure Python, so the wheel is a zip of the
+``autograder`` package plus the ``.dist-info`` that PEP 427 asks for; it is
+written byte-for-byte reproducibly (sorted members, fixed dates).
+"""
+
+from __future__ import annotations
+
+import base64
+import hashlib
+import importlib.metadata
+import re
+import zipfile
+from pathlib import Path
+
+import autograder
+
+DISTRIBUTION = "astar-kit"
+# Not needed to grade one submission, and heavy (the Jupyter stack).
+NOT_FOR_GRADESCOPE = {"nbgrader"}
+FALLBACK_REQUIRES = ("numpy>=1.24", "matplotlib>=3.7", "networkx>=3.1", "jinja2>=3.1",
+                     "tqdm>=4.66")
+DATE = (1980, 1, 1, 0, 0, 0)
+
+
+def wheel_name() -> str:
+    """The wheel's file name, as pip expects it."""
+    return f"astar_kit-{autograder.__version__}-py3-none-any.whl"
+
+
+def requirements() -> list[str]:
+    """The kit's runtime dependencies, minus the ones Gradescope does not need."""
+    try:
+        declared = importlib.metadata.requires(DISTRIBUTION) or []
+    except importlib.metadata.PackageNotFoundError:
+        declared = list(FALLBACK_REQUIRES)
+    return [r for r in declared if "extra ==" not in r
+            and re.match(r"[A-Za-z0-9._-]+", r).group().lower() not in NOT_FOR_GRADESCOPE]
+
+
+def package_files() -> list[tuple[str, Path]]:
+    """(name in the wheel, file on disk) for every file of the package."""
+    root = Path(autograder.__file__).resolve().parent
+    files = []
+    for path in sorted(root.rglob("*")):
+        relative = path.relative_to(root)
+        if not path.is_file() or "__pycache__" in relative.parts or path.suffix == ".pyc":
+            continue
+        if any(part.startswith(".") for part in relative.parts):
+            continue
+        files.append((f"autograder/{relative.as_posix()}", path))
+    return files
+
+
+def build_wheel(folder: Path) -> Path:
+    """Write the wheel into ``folder``; return its path."""
+    folder.mkdir(parents=True, exist_ok=True)
+    target = folder / wheel_name()
+    info = f"astar_kit-{autograder.__version__}.dist-info"
+    members = [(name, path.read_bytes()) for name, path in package_files()]
+    members += [(f"{info}/METADATA", _metadata().encode()),
+                (f"{info}/WHEEL", _wheel_file().encode()),
+                (f"{info}/entry_points.txt",
+                 b"[console_scripts]\nastar-kit = autograder.cli:main\n"),
+                (f"{info}/top_level.txt", b"autograder\n")]
+    record = "".join(f"{name},sha256={_hash(data)},{len(data)}\n" for name, data in members)
+    members.append((f"{info}/RECORD", (record + f"{info}/RECORD,,\n").encode()))
+    with zipfile.ZipFile(target, "w", zipfile.ZIP_DEFLATED) as wheel:
+        for name, data in members:
+            entry = zipfile.ZipInfo(name, DATE)
+            entry.external_attr = 0o644 << 16
+            entry.compress_type = zipfile.ZIP_DEFLATED
+            wheel.writestr(entry, data)
+    return target
+
+
+def _metadata() -> str:
+    lines = ["Metadata-Version: 2.1", f"Name: {DISTRIBUTION}",
+             f"Version: {autograder.__version__}",
+             "Summary: The A* assignment kit's grading engine (built for Gradescope).",
+             "Requires-Python: >=3.10"]
+    lines += [f"Requires-Dist: {r}" for r in requirements()]
+    return "\n".join(lines) + "\n"
+
+
+def _wheel_file() -> str:
+    return ("Wheel-Version: 1.0\nGenerator: astar-kit gradescope-bundle\n"
+            "Root-Is-Purelib: true\nTag: py3-none-any\n")
+
+
+def _hash(data: bytes) -> str:
+    digest = hashlib.sha256(data).digest()
+    return base64.urlsafe_b64encode(digest).rstrip(b"=").decode()

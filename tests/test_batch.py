@@ -1,0 +1,233 @@
+"""Batch grading: parallel = serial, resumable, and nothing lost when killed.
+
+Classes are small (a full grading costs about a second per submission) and
+made of fast corpus variants.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from corpus.materialize import materialize
+
+from autograder.grade.batch import run_batch
+from autograder.grade.discover import discover
+from autograder.grade.reap import descendants
+
+FAST = ["reference", "skeleton", "greedy", "syntax_error"]
+CLASS_OF_8 = ["reference", "heapq_lazy", "greedy", "parent_not_updated", "four_connected",
+              "weighted_heuristic", "path_reversed", "skeleton"]
+GRADE = [sys.executable, "-m", "autograder.cli", "grade"]
+
+
+def make_class(root: Path, names: list[str], empty: bool = True) -> Path:
+    """Student folders for corpus variants (the reference is variant 'reference')."""
+    for name in names:
+        folder = root / name
+        folder.mkdir(parents=True)
+        if name == "reference":
+            source = (Path(__file__).resolve().parents[1] / "solutions" / "P1_astar.py")
+            (folder / "P1_astar.py").write_bytes(source.read_bytes())
+        else:
+            materialize(root, [name])
+    if empty:
+        (root / "nothing_here").mkdir()
+    return root
+
+
+def rows(out: Path) -> list[dict]:
+    with open(out / "grades.csv", newline="") as handle:
+        return list(csv.DictReader(handle))
+
+
+def files_of(out: Path, pattern: str) -> dict[str, bytes]:
+    return {str(p.relative_to(out)): p.read_bytes() for p in sorted(out.glob(pattern))}
+
+
+@pytest.fixture(scope="module")
+def small_class(tmp_path_factory) -> Path:
+    return make_class(tmp_path_factory.mktemp("class"), FAST)
+
+
+@pytest.fixture(scope="module")
+def serial_out(small_class, tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("serial")
+    run_batch(discover([str(small_class)]).submissions, out, jobs=1, force=False)
+    return out
+
+
+def test_every_student_gets_one_row(serial_out):
+    graded = {row["student"]: row for row in rows(serial_out)}
+    assert sorted(graded) == sorted([*FAST, "nothing_here"])
+    assert graded["nothing_here"]["status"] == "no_submission"
+    assert graded["syntax_error"]["status"] == "syntax_error"
+    assert graded["reference"]["total"] == graded["reference"]["max"]
+    record = json.loads((serial_out / "nothing_here" / "grading.json").read_text())
+    assert "is empty" in record["message"]
+
+
+def test_parallel_results_are_byte_identical(small_class, serial_out, tmp_path):
+    run_batch(discover([str(small_class)]).submissions, tmp_path, jobs=3, force=False)
+    for name in ("grades.csv", "tests.csv"):
+        assert (tmp_path / name).read_bytes() == (serial_out / name).read_bytes(), name
+    assert files_of(tmp_path, "*/results.json") == files_of(serial_out, "*/results.json")
+
+
+def test_tests_csv_is_a_student_by_test_matrix(serial_out):
+    with open(serial_out / "tests.csv", newline="") as handle:
+        matrix = list(csv.DictReader(handle))
+    record = json.loads((serial_out / "greedy" / "grading.json").read_text())
+    row = next(r for r in matrix if r["student"] == "greedy")
+    assert list(row)[1:] == [t["name"] for t in record["tests"]]
+    assert sum(float(v) for k, v in row.items() if k != "student") == record["total"]
+
+
+def test_rerun_skips_finished_students_and_force_regrades(small_class, serial_out, tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    for name in ("reference", "skeleton"):  # a copy of a finished batch, two students
+        (out / name).mkdir()
+        for file in ("grading.json", "results.json"):
+            (out / name / file).write_bytes((serial_out / name / file).read_bytes())
+    seen = []
+    submissions = discover([str(small_class)]).submissions
+    run_batch(submissions, out, jobs=2, force=False,
+              progress=lambda s, record: seen.append((s.student, record is None)))
+    skipped = sorted(student for student, was_skipped in seen if was_skipped)
+    assert skipped == ["reference", "skeleton"]
+    assert (out / "grades.csv").read_bytes() == (serial_out / "grades.csv").read_bytes()
+    seen.clear()
+    run_batch(submissions, out, jobs=2, force=True,
+              progress=lambda s, record: seen.append(record is None))
+    assert seen == [False] * len(submissions)
+
+
+def test_a_changed_file_is_regraded(small_class, serial_out, tmp_path):
+    work = tmp_path / "class"
+    make_class(work, ["skeleton", "reference"], empty=False)
+    out = tmp_path / "out"
+    run_batch(discover([str(work)]).submissions, out, jobs=1, force=False)
+    (work / "skeleton" / "P1_astar.py").write_bytes(
+        (work / "reference" / "P1_astar.py").read_bytes())
+    regraded = []
+    run_batch(discover([str(work)]).submissions, out, jobs=1, force=False,
+              progress=lambda s, record: regraded.append(s.student) if record else None)
+    assert regraded == ["skeleton"]
+    assert {r["student"]: r["total"] for r in rows(out)}["skeleton"] == "100"
+
+
+def test_duplicates_are_graded_and_flagged(tmp_path):
+    work = make_class(tmp_path / "class", ["skeleton"], empty=False)
+    out = tmp_path / "out"
+    folder = str(work / "skeleton")
+    run_batch(discover([folder, folder]).submissions, out, jobs=1, force=False)
+    graded = {r["student"]: r["status"] for r in rows(out)}
+    assert graded == {"skeleton": "ok", "skeleton~2": "duplicate"}
+
+
+def test_cold_interpreters_grade_the_same(small_class, serial_out, tmp_path):
+    submissions = [s for s in discover([str(small_class)]).submissions
+                   if s.student in ("reference", "syntax_error")]
+    run_batch(submissions, tmp_path, jobs=2, force=False, warm=False)
+    for name in ("reference", "syntax_error"):
+        assert ((tmp_path / name / "results.json").read_bytes()
+                == (serial_out / name / "results.json").read_bytes())
+
+
+# ------------------------------------------------------------- interrupts
+
+
+def start_grader(work: Path, out: Path) -> subprocess.Popen:
+    """``astar-kit grade`` in its own process group, logging to pipes."""
+    return subprocess.Popen([*GRADE, str(work), "--out", str(out), "--jobs", "2"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            start_new_session=True, text=True)
+
+
+def wait_for_first_record(out: Path, process: subprocess.Popen, limit: float = 120) -> None:
+    deadline = time.monotonic() + limit
+    while not list(out.glob("*/grading.json")):
+        assert process.poll() is None, process.communicate()
+        assert time.monotonic() < deadline, "no student finished in time"
+        time.sleep(0.02)
+
+
+def alive(pid: int) -> bool:
+    """True while ``pid`` runs (a zombie waiting for its reaper counts as gone)."""
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state != "Z"
+
+
+def wait_gone(pids: list[int], limit: float) -> list[int]:
+    deadline = time.monotonic() + limit
+    while time.monotonic() < deadline and any(alive(p) for p in pids):
+        time.sleep(0.05)
+    return [p for p in pids if alive(p)]
+
+
+def finished(out: Path) -> set[str]:
+    return {p.parent.name for p in out.glob("*/grading.json")}
+
+
+def rerun_and_check(work: Path, out: Path, done_before: set[str]) -> str:
+    result = subprocess.run([*GRADE, str(work), "--out", str(out), "--jobs", "2"],
+                            capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    students = [r["student"] for r in rows(out)]
+    assert sorted(students) == sorted([*CLASS_OF_8, "nothing_here"])  # none lost, none twice
+    for student in done_before:
+        assert f"{student}: already graded, skipped" in result.stderr
+    return result.stderr
+
+
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="needs Linux /proc")
+def test_sigkill_of_the_whole_grader_then_rerun_loses_nothing(tmp_path):
+    work = make_class(tmp_path / "class", CLASS_OF_8)
+    out = tmp_path / "out"
+    grader = start_grader(work, out)
+    wait_for_first_record(out, grader)
+    helpers = descendants(grader.pid)
+    os.killpg(grader.pid, signal.SIGKILL)
+    grader.communicate()
+    done_before = finished(out)
+    assert done_before and len(done_before) < len(CLASS_OF_8) + 1
+    assert not (out / "grades.csv").exists() or len(rows(out)) < len(CLASS_OF_8) + 1
+    log = rerun_and_check(work, out, done_before)
+    assert f"{len(done_before)} already graded (skipped)" in log
+    # The probe servers run in sessions of their own; orphaned, they see their
+    # control pipe close and leave by themselves.
+    assert wait_gone(helpers, limit=60) == []
+
+
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="needs Linux /proc")
+def test_ctrl_c_stops_promptly_cleanly_and_resumes(tmp_path):
+    work = make_class(tmp_path / "class", CLASS_OF_8)
+    out = tmp_path / "out"
+    grader = start_grader(work, out)
+    wait_for_first_record(out, grader)
+    helpers = descendants(grader.pid)
+    assert helpers, "the warm probe servers should be running"
+    started = time.monotonic()
+    os.killpg(grader.pid, signal.SIGINT)  # what a terminal's Ctrl-C does
+    _, stderr = grader.communicate(timeout=30)
+    assert time.monotonic() - started < 15
+    assert grader.returncode == 130
+    assert "interrupted" in stderr and "run the same command again" in stderr
+    assert "Traceback" not in stderr
+    assert wait_gone(helpers, limit=5) == []
+    done_before = finished(out)
+    for student in done_before:  # what was saved is complete, never half-graded
+        record = json.loads((out / student / "grading.json").read_text())
+        assert "died or stopped answering" not in json.dumps(record)
+    rerun_and_check(work, out, done_before)

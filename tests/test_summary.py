@@ -1,0 +1,116 @@
+"""The class summary: statistics, misconception counts, a safe self-contained page."""
+
+from __future__ import annotations
+
+import base64
+import re
+
+import pytest
+
+from autograder.grade import outputs
+from autograder.grade.records import empty_result, record_of
+from autograder.grade.report import write_summary
+from autograder.grade.submission import Submission
+from autograder.grade.summary import class_summary
+from autograder.judge import engine
+from autograder.judge.rubric import all_tests
+
+MANHATTAN = {"id": "manhattan_8conn", "title": "Manhattan heuristic on an 8-connected grid",
+             "chapter": "Ch. 4"}
+
+
+def record(student: str, passed: set[str] | str = "all", seconds: float = 1.0,
+           misconception: dict | None = None, status: str = "ok",
+           message: str = "graded") -> dict:
+    """A record as the batch writes it; tests not in ``passed`` get 0."""
+    tests = []
+    for test in all_tests():
+        ok = passed == "all" or test.name in passed
+        result = engine.TestResult(test.name, test.stub, test.points if ok else 0.0, test.points,
+                            "fine" if ok else "wrong", test.hidden)
+        result.misconception = None if ok else misconception
+        tests.append(result)
+    data = record_of(Submission(student, None, f"/class/{student}"), b"x",
+                     engine.SubmissionResult(student, status, message, tests), seconds)
+    return data
+
+
+@pytest.fixture
+def records() -> list[dict]:
+    return [
+        record("ada"),
+        record("bo", passed=set(), seconds=20.0, misconception=MANHATTAN),
+        record("cy", passed={t.name for t in all_tests() if t.stub != "solve"},
+               seconds=3.0, misconception=MANHATTAN),
+        record_of(Submission("dee", None, "/class/dee", "the folder dee/ is empty"), None,
+                  empty_result("dee", "no_submission", "the folder dee/ is empty"), 0.0),
+        record("eve<script>alert(1)</script>", status="syntax_error",
+               message="<b>bad</b> & worse"),
+    ]
+
+
+def test_statistics_leave_out_the_rows_without_a_file(records):
+    summary = class_summary(records)
+    assert summary["students"] == 5 and summary["counted"] == 4
+    total = summary["total"]
+    assert total["max"] == 100 and total["min"] == 0
+    assert total["median"] == pytest.approx((100 + 55) / 2)
+    solve = next(s for s in summary["stubs"] if s["name"] == "solve")
+    assert solve["max"] == 45 and solve["stats"]["mean"] == pytest.approx(45 * 2 / 4)
+    first = summary["tests"][0]
+    assert (first["passed"], first["runs"]) == (3, 4)
+
+
+def test_misconceptions_are_counted_per_student(records):
+    (entry,) = class_summary(records)["misconceptions"]
+    assert entry["id"] == "manhattan_8conn" and entry["students"] == ["bo", "cy"]
+    assert entry["chapter"] == "Ch. 4"
+    assert "solve.heuristic_admissible" in entry["tests"]
+
+
+def test_slowest_and_attention(records):
+    summary = class_summary(records)
+    assert [r["student"] for r in summary["slowest"][:2]] == ["bo", "cy"]
+    flagged = {r["student"]: r["status"] for r in summary["attention"]}
+    assert flagged == {"dee": "no_submission", "eve<script>alert(1)</script>": "syntax_error"}
+
+
+def test_html_is_self_contained_escaped_and_sortable(records, tmp_path):
+    (tmp_path / "ada").mkdir()
+    (tmp_path / "ada" / "feedback.html").write_text("<p>feedback</p>")
+    page = write_summary(tmp_path, records).read_text()
+    assert "<script>alert(1)</script>" not in page
+    assert "&lt;b&gt;bad&lt;/b&gt; &amp; worse" in page
+    assert not re.search(r'(src|href)="(https?:)?//', page)  # nothing fetched from outside
+    assert "<link" not in page
+    images = re.findall(r'src="data:image/png;base64,([^"]+)"', page)
+    assert len(images) == 2
+    assert all(base64.b64decode(i).startswith(b"\x89PNG\r\n\x1a\n") for i in images)
+    assert 'href="ada/feedback.html"' in page
+    assert 'href="bo/results.json"' in page  # until the feedback page exists
+    assert 'id="students"' in page and "addEventListener" in page
+    assert "Manhattan heuristic on an 8-connected grid" in page
+
+
+def test_markdown_summary(records, tmp_path):
+    write_summary(tmp_path, records)
+    text = (tmp_path / "summary.md").read_text()
+    assert text.startswith("# Class summary")
+    assert "| **total** | 100 |" in text
+    assert "| dee | no_submission |" in text
+    assert "Manhattan heuristic on an 8-connected grid | Ch. 4 | 2 |" in text
+
+
+def test_an_empty_class_still_renders(tmp_path):
+    only = [record_of(Submission("dee", None, "x", "empty"), None,
+                      empty_result("dee", "no_submission", "empty"), 0.0)]
+    page = write_summary(tmp_path, only).read_text()
+    assert "Nobody handed in a file" in page
+
+
+def test_tests_csv_has_a_column_per_test(records):
+    lines = outputs.tests_csv(records).splitlines()
+    assert lines[0].split(",") == ["student", *(t.name for t in all_tests())]
+    assert len(lines) == 1 + len(records)
+    ada = next(line for line in lines if line.startswith("ada,"))
+    assert ada.split(",")[1:] == [f"{t.points:g}" for t in all_tests()]
