@@ -216,7 +216,8 @@ HANGING = {
 def test_every_variant_is_described_consistently():
     for name, variant in VARIANTS.items():
         assert variant.description.endswith("."), name
-        assert (variant.misconception is not None) == (variant.kind == "bug"), name
+        # Only a bug can show a misconception (some bugs match none the judge names).
+        assert variant.misconception is None or variant.kind == "bug", name
         assert variant.fails <= RUBRIC.keys() and variant.unsure <= RUBRIC.keys(), name
         if variant.kind != "correct":
             assert variant.fails, f"{name} must fail something"

@@ -7,6 +7,7 @@ display), returned as PNG bytes.
 from __future__ import annotations
 
 import io
+from functools import lru_cache
 
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
@@ -30,8 +31,7 @@ def run_picture(world: RectWorld, path: list | None, expanded: list, title: str)
     title : str
         Shown above the picture.
     """
-    oracle = oracle_for(world)
-    optimal = oracle.optimal_path()
+    oracle, optimal = _optimal(world)
     figure = Figure(figsize=(5.2, 5.2), dpi=90)
     FigureCanvasAgg(figure)
     axes = figure.add_subplot(111, aspect="equal")
@@ -53,13 +53,24 @@ def run_picture(world: RectWorld, path: list | None, expanded: list, title: str)
     axes.scatter(*world.goal, color="#2ca02c", s=70, marker="*", zorder=5, label="goal")
     axes.set_xlim(world.lo[0] - 0.2, world.hi[0] + 0.2)
     axes.set_ylim(world.lo[1] - 0.2, world.hi[1] + 0.2)
+    # Ticks at the bounds only: matplotlib spends most of a small figure on ticks.
+    axes.set_xticks([world.lo[0], world.hi[0]])
+    axes.set_yticks([world.lo[1], world.hi[1]])
     axes.set_title(title, fontsize=10)
     axes.legend(loc="upper center", bbox_to_anchor=(0.5, -0.06), ncol=2, fontsize=7,
                 frameon=False)
-    figure.tight_layout()
+    # A fixed layout: tight_layout would cost more than the rest of the picture.
+    figure.subplots_adjust(left=0.08, right=0.97, top=0.93, bottom=0.2)
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png")
     return buffer.getvalue()
+
+
+@lru_cache(maxsize=32)
+def _optimal(world: RectWorld):
+    """The oracle of a world and its optimal path, built once per world."""
+    oracle = oracle_for(world)
+    return oracle, oracle.optimal_path()
 
 
 def _draw_world(axes, world: RectWorld) -> None:
