@@ -178,6 +178,9 @@ BEHAVIOUR = {
     "exclusive_bounds": (probe_is_free, (0.0, 4.0)),
     "margin_ignored": (probe_is_free, (2.95, 4.0)),
     "margin_too_large": (probe_is_free, (2.7, 4.0)),
+    "swapped_axes": (probe_is_free, (9.5, 1.0)),  # x beyond the y bound of 8
+    "norm_difference": (probe_distance, ((0, 0), (3, 4))),
+    "unit_cost": (probe_distance, ((0, 0), (3, 4))),
     "diagonal_cost_one": (probe_distance, ((0, 0), (1, 1))),
     "squared_distance": (probe_distance, ((0, 0), (1, 1))),
     "four_connected": (probe_neighbors, (PROBE, 1)),
