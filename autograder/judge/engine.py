@@ -15,6 +15,7 @@ from autograder.sandbox.limits import Limits
 from autograder.sandbox.runner import RunOutcome, run_request
 from autograder.sandbox.workdir import resource_path
 
+from . import validate
 from .misconceptions import describe
 from .misconceptions import name as name_misconception
 from .rubric import GROUPS, Test, all_tests, cases_of
@@ -131,6 +132,9 @@ def _verdict(test: Test, outcome: RunOutcome) -> Verdict:
     observations = [outcome.observations.get(case.id) for case in test.cases]
     if any(not isinstance(o, dict) for o in observations):
         return failed("The probe sent no usable observation for this test.")
+    invalid = validate.problem(observations, test.cases)
+    if invalid:
+        return failed(invalid, invalid_observation=True)
     try:
         return test.check(observations)
     except Exception as error:  # noqa: BLE001 - a malformed observation fails the test

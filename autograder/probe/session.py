@@ -14,9 +14,11 @@ import matplotlib  # noqa: E402 - the backend must be chosen first
 
 matplotlib.use("Agg")
 
+from autograder.sandbox.confine import confine  # noqa: E402
+from autograder.sandbox.fsview import interpreter_view  # noqa: E402
 from autograder.sandbox.limits import Limits, apply_limits  # noqa: E402
 
-from . import encode  # noqa: E402
+from . import encode, guard  # noqa: E402
 from .cases import run_case  # noqa: E402
 from .compose import (  # noqa: E402
     MissingPart,
@@ -63,11 +65,19 @@ def main(argv: list[str]) -> None:
 
 def serve(request: dict, channel_fd: int) -> None:
     """Serve one request in this process; always end it with os._exit."""
-    apply_limits(Limits(**request["limits"]))
+    limits = Limits(**request["limits"])
     channel = Channel(channel_fd)
+    workdir = os.path.realpath(request["workdir"])
+    layers = _harden(channel, limits, workdir)
     sys.path.insert(0, request["workdir"])
     given = load_module("astar_kit_given", request["given"])
     canonical = canonical_functions(request["canonical"])
+    if limits.layer("audit_hook"):
+        view = interpreter_view()
+        guard.install(guard.Policy(workdir, view.library, view.hidden, os.getpid()))
+        layers.append("audit_hook")
+    # The last word of the kit before student code: a later copy is forged.
+    channel.send({"event": "sandbox", "layers": layers})
     cls = _load_submission(channel, request["submission"])
     channel.send({"event": "loaded"})
     stubs = tuple(request["student_stubs"])
@@ -80,6 +90,22 @@ def serve(request: dict, channel_fd: int) -> None:
         _send_result(channel, case["id"], _observe(case, build, given.DetOccupancyGrid2D))
     channel.send({"event": "done"})
     os._exit(0)
+
+
+def _harden(channel: Channel, limits: Limits, workdir: str) -> list[str]:
+    """Apply the kernel layers, then the rlimits; on failure report and exit.
+
+    The rlimits come after the privilege drop: RLIMIT_NPROC counts the
+    processes of the user the probe has become.
+    """
+    try:
+        layers = confine(limits, workdir)
+        apply_limits(limits)
+    except OSError as error:
+        channel.send({"event": "load_error", "kind": "sandbox_error",
+                      "error": {"type": "SandboxError", "message": str(error)[:200]}})
+        os._exit(0)
+    return layers
 
 
 def _load_submission(channel: Channel, path: str) -> type:

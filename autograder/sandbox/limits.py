@@ -1,14 +1,22 @@
-"""Resource limits applied to a probe process before it starts."""
+"""Resource limits and confinement switches of a probe process.
+
+``Limits`` travels with every request (as plain data), so the budgets and the
+hardening layers of a run are chosen by the judge, not by the process that
+serves it. docs/security.md describes each layer and the test that covers it.
+"""
 
 from __future__ import annotations
 
 import resource
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, replace
+
+# The hardening layers, each switchable on its own (see Limits.layer).
+LAYERS = ("audit_hook", "landlock", "drop_privileges", "private_network", "reap_escapees")
 
 
 @dataclass(frozen=True)
 class Limits:
-    """Budgets of one probe process.
+    """Budgets and confinement of one probe process.
 
     Attributes
     ----------
@@ -17,7 +25,7 @@ class Limits:
     case_seconds : float
         Default wall-clock budget of one case (a case may ask for its own).
     run_seconds : float
-        Wall-clock budget of one submission, all runs together.
+        Wall-clock budget of one request (all the runs of one group together).
     cpu_seconds : int
         RLIMIT_CPU of a process (a backstop below the wall clock).
     memory_bytes : int
@@ -27,9 +35,29 @@ class Limits:
     open_files : int
         RLIMIT_NOFILE.
     processes : int
-        RLIMIT_NPROC (per user; effective only for an unprivileged user).
+        RLIMIT_NPROC. The kernel counts it per user and ignores it for root,
+        so it bites only once the probe runs as an unprivileged user.
     output_bytes : int
         How much of stdout and stderr is kept (the rest is read and dropped).
+    hardened : bool
+        Master switch of the layers below; off, a run has only the process,
+        working directory, rlimits, timeouts and output cap.
+    audit_hook : bool
+        Install the Python audit hook of ``autograder.probe.guard`` before
+        the submission is imported.
+    landlock : bool
+        Confine file access (and TCP, and signals) with Linux Landlock, when
+        the kernel has it.
+    drop_privileges : bool
+        When started as root, run the probe as ``sandbox_uid``.
+    private_network : bool
+        When started as root, run the probe in a new, empty network namespace.
+    reap_escapees : bool
+        After each run, kill every process the run left behind, including
+        those that left the process group (the serving process is a child
+        subreaper).
+    sandbox_uid, sandbox_gid : int
+        The unprivileged user and group (default: nobody, nogroup).
     """
 
     load_seconds: float = 20.0
@@ -41,15 +69,41 @@ class Limits:
     open_files: int = 64
     processes: int = 64
     output_bytes: int = 64 * 1024
+    hardened: bool = True
+    audit_hook: bool = True
+    landlock: bool = True
+    drop_privileges: bool = True
+    private_network: bool = True
+    reap_escapees: bool = True
+    sandbox_uid: int = 65534
+    sandbox_gid: int = 65534
+
+    def layer(self, name: str) -> bool:
+        """True if hardening layer ``name`` (one of LAYERS) is asked for."""
+        if name not in LAYERS:
+            raise ValueError(f"unknown hardening layer {name!r}")
+        return self.hardened and getattr(self, name)
+
+
+def only_layers(limits: Limits, *names: str) -> Limits:
+    """A copy of ``limits`` with exactly the hardening layers ``names`` on."""
+    for name in names:
+        limits.layer(name)  # validates the name
+    return replace(limits, hardened=True, **{n: n in names for n in LAYERS})
 
 
 def apply_limits(limits: Limits) -> None:
-    """Set the rlimits of the calling process (the probe, before student code)."""
+    """Set the rlimits of the calling process (the probe, before student code).
+
+    Call it after dropping privileges: RLIMIT_NPROC counts the processes of
+    the real user, and an unprivileged process can only lower its limits.
+    """
     pairs = {
         resource.RLIMIT_CPU: limits.cpu_seconds,
         resource.RLIMIT_AS: limits.memory_bytes,
         resource.RLIMIT_FSIZE: limits.file_bytes,
         resource.RLIMIT_NOFILE: limits.open_files,
+        resource.RLIMIT_NPROC: limits.processes,
         resource.RLIMIT_CORE: 0,
     }
     for which, value in pairs.items():

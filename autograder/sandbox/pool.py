@@ -13,6 +13,7 @@ import json
 import os
 import queue
 import select
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -21,6 +22,7 @@ import time
 from .limits import Limits, limits_to_dict
 from .runner import RunOutcome
 from .spawn import CHILD_ENV
+from .workdir import PARENT_ENV, new_sandbox_parent
 
 GRACE_SECONDS = 30.0
 
@@ -30,8 +32,10 @@ class ProbeServer:
 
     def __init__(self):
         self.config_dir = tempfile.mkdtemp(prefix="astar-mpl-")
+        self.sandbox_dir = new_sandbox_parent()
         env = {"PATH": "/usr/bin:/bin", "HOME": self.config_dir,
-               "MPLCONFIGDIR": self.config_dir, **CHILD_ENV}
+               "MPLCONFIGDIR": self.config_dir, PARENT_ENV: str(self.sandbox_dir),
+               **CHILD_ENV}
         self.process = subprocess.Popen(
             [sys.executable, "-I", "-m", "autograder.sandbox.server"],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env, start_new_session=True)
@@ -78,6 +82,22 @@ class ProbeServer:
                 stream.close()
             except OSError:
                 pass
+        for folder in (self.config_dir, self.sandbox_dir):
+            shutil.rmtree(folder, ignore_errors=True)
+
+
+def run_fresh(submission: bytes, request: dict, limits: Limits) -> RunOutcome:
+    """Serve one request in a server of its own, started for it and stopped after.
+
+    This is the runner without a warm pool: it costs an interpreter start,
+    and keeps every guarantee of the pool (the server forks the probes and
+    reaps what they leave behind).
+    """
+    server = ProbeServer()
+    try:
+        return server.run(submission, request, limits)
+    finally:
+        server.close()
 
 
 def _crashed(request: dict, detail: str) -> RunOutcome:

@@ -19,8 +19,9 @@ from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
+from . import reaper
 from .limits import Limits, limits_to_dict
-from .spawn import Child, spawn_interpreter
+from .spawn import Child
 from .workdir import GIVEN, SUBMISSION, make_workdir, remove_workdir
 
 Spawner = Callable[[Path, dict], Child]
@@ -41,12 +42,16 @@ class RunOutcome:
         Case id -> ``{"kind": "timeout" | "crashed" | "not_run", "detail": str}``.
     output : str
         The first bytes of what the processes printed (for the instructor).
+    layers : list of str or None
+        The hardening layers that were in force in every process of the
+        request (as the probe reported them before running student code).
     """
 
     load_error: dict | None = None
     observations: dict[str, dict] = field(default_factory=dict)
     failures: dict[str, dict] = field(default_factory=dict)
     output: str = ""
+    layers: list[str] | None = None
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -57,9 +62,19 @@ class RunOutcome:
 
 
 def run_request(submission: bytes, request: dict, limits: Limits,
-                spawner: Spawner = spawn_interpreter) -> RunOutcome:
+                spawner: Spawner | None = None) -> RunOutcome:
     """Serve every case of ``request`` on ``submission``; never raises for
-    anything the submission does."""
+    anything the submission does.
+
+    Without a ``spawner``, the request goes to a fresh probe server (a new
+    interpreter that forks the probes and reaps what they leave behind);
+    with one (``spawn.spawn_fork`` in a server, ``spawn.spawn_interpreter``)
+    this process starts the probes itself.
+    """
+    if spawner is None:
+        from .pool import run_fresh  # the pool imports this module
+
+        return run_fresh(submission, request, limits)
     outcome = RunOutcome()
     pending = list(request["cases"])
     deadline = time.monotonic() + limits.run_seconds
@@ -71,6 +86,12 @@ def run_request(submission: bytes, request: dict, limits: Limits,
             break
         served = _serve(submission, {**request, "cases": pending}, limits, outcome, deadline,
                         spawner)
+        if served == 0 and outcome.load_error is None:
+            # The process ended (or forged "done") before settling a case:
+            # that case fails, so every process makes progress.
+            outcome.failures.setdefault(pending[0]["id"], {
+                "kind": "crashed", "detail": "the process stopped before finishing the case"})
+            served = 1
         pending = pending[served:]
     return outcome
 
@@ -78,9 +99,12 @@ def run_request(submission: bytes, request: dict, limits: Limits,
 def _serve(submission: bytes, request: dict, limits: Limits, outcome: RunOutcome,
            deadline: float, spawner: Spawner) -> int:
     """Run one process on the request's cases; return how many it settled."""
-    workdir = make_workdir(submission)
+    dropping = limits.layer("drop_privileges") and os.geteuid() == 0
+    workdir = make_workdir(submission, (limits.sandbox_uid, limits.sandbox_gid)
+                           if dropping else None)
     payload = {**request, "workdir": str(workdir), "submission": str(workdir / SUBMISSION),
                "given": str(workdir / GIVEN), "limits": limits_to_dict(limits)}
+    reaping = limits.layer("reap_escapees") and reaper.is_subreaper()
     child = spawner(workdir, payload)
     collector = _Collector(child, limits.output_bytes)
     try:
@@ -88,9 +112,25 @@ def _serve(submission: bytes, request: dict, limits: Limits, outcome: RunOutcome
     finally:
         child.kill()
         child.wait()
+        if reaping:
+            reaper.kill_descendants()
+        _merge_layers(outcome, collector.layers, reaping)
         outcome.output += collector.output()
+        # Close the selector now: left to the garbage collector, its epoll
+        # descriptor would be closed by number later, in a forked probe,
+        # where that number may by then belong to something else.
+        collector.selector.close()
         child.close()
         remove_workdir(workdir)
+
+
+def _merge_layers(outcome: RunOutcome, reported: list[str] | None, reaping: bool) -> None:
+    """Keep the layers every process of the request had."""
+    if reported is None:
+        return  # the process died before reporting (it ran no student code)
+    layers = sorted({*reported, *(["reap_escapees"] if reaping else [])})
+    outcome.layers = layers if outcome.layers is None else [
+        name for name in outcome.layers if name in layers]
 
 
 class _Collector:
@@ -101,8 +141,10 @@ class _Collector:
     def __init__(self, child: Child, keep: int):
         self.child = child
         self.keep = keep
-        self.buffer = b""
+        self.buffer = bytearray()
+        self.start = self.scanned = 0
         self.printed = bytearray()
+        self.layers: list[str] | None = None
         self.selector = selectors.DefaultSelector()
         self.selector.register(child.channel_fd, selectors.EVENT_READ, "channel")
         self.selector.register(child.output_fd, selectors.EVENT_READ, "output")
@@ -129,27 +171,49 @@ class _Collector:
                 outcome.failures[current] = {"kind": kind, "detail": detail}
                 return settled + 1
             name = event.get("event")
-            if name == "loaded":
+            if name == "sandbox" and not loaded and self.layers is None:
+                # Sent before any student code runs; a later copy is forged.
+                reported = event.get("layers")
+                self.layers = [str(x) for x in reported] if isinstance(reported, list) else []
+            elif name == "loaded":
                 loaded = True
             elif name == "load_error":
-                outcome.load_error = {"kind": event.get("kind"), "error": event.get("error")}
+                outcome.load_error = _load_error(event)
                 return len(cases)
             elif name == "case_start" and settled < len(cases):
                 current = cases[settled]["id"]
                 budget = cases[settled].get("budget", limits.case_seconds)
                 budget_end = min(time.monotonic() + budget, deadline)
             elif name == "case_result" and current and event.get("id") == current:
-                outcome.observations[current] = event.get("obs")
+                observation = event.get("obs")
+                outcome.observations[current] = observation if isinstance(
+                    observation, dict) else {"unencodable_observation": "not a JSON object"}
                 settled, current = settled + 1, None
             elif name == "done":
                 return settled
 
     def next_event(self, until: float):
-        while b"\n" not in self.buffer:
-            remaining = until - time.monotonic()
-            if remaining <= 0:
+        """The next event of the channel, or _TIMEOUT / _CLOSED.
+
+        The deadline is checked before every event, so a child that floods
+        the channel cannot outlive its budget; the buffer is scanned once
+        (a bytearray and a read position), so a flood costs linear time.
+        """
+        while True:
+            if time.monotonic() >= until:
                 return _TIMEOUT
-            ready = self.selector.select(remaining)
+            end = self.buffer.find(b"\n", max(self.start, self.scanned))
+            if end >= 0:
+                line = bytes(self.buffer[self.start:end])
+                self.start = self.scanned = end + 1
+                if self.start > (1 << 20):
+                    del self.buffer[:self.start]
+                    self.start = self.scanned = 0
+                return _decode(line)
+            self.scanned = len(self.buffer)
+            if len(self.buffer) - self.start > self.MAX_LINE:
+                return _CLOSED
+            ready = self.selector.select(until - time.monotonic())
             if not ready:
                 return _TIMEOUT
             for key, _ in ready:
@@ -160,14 +224,6 @@ class _Collector:
                     return _CLOSED
                 else:
                     self.buffer += chunk
-            if len(self.buffer) > self.MAX_LINE:
-                return _CLOSED
-        line, self.buffer = self.buffer.split(b"\n", 1)
-        try:
-            event = json.loads(line)
-        except ValueError:
-            return {"event": "garbled"}
-        return event if isinstance(event, dict) else {"event": "garbled"}
 
     def _keep_output(self, fd: int, chunk: bytes) -> None:
         if not chunk:
@@ -186,6 +242,28 @@ class _Collector:
         if code < 0:
             return f"the process was killed by signal {signal.Signals(-code).name}"
         return f"the process exited with code {code}"
+
+
+LOAD_ERROR_KINDS = ("syntax_error", "import_error", "missing_class", "crashed",
+                    "sandbox_error")
+
+
+def _load_error(event: dict) -> dict:
+    """A load error as plain, known data: the submission can forge the event."""
+    kind = event.get("kind")
+    error = event.get("error")
+    error = error if isinstance(error, dict) else {}
+    return {"kind": kind if kind in LOAD_ERROR_KINDS else "import_error",
+            "error": {"type": str(error.get("type"))[:100],
+                      "message": str(error.get("message"))[:500]}}
+
+
+def _decode(line: bytes) -> dict:
+    try:
+        event = json.loads(line)
+    except (ValueError, RecursionError):  # garbage, or nesting beyond any need
+        return {"event": "garbled"}
+    return event if isinstance(event, dict) else {"event": "garbled"}
 
 
 _TIMEOUT = object()

@@ -6,6 +6,9 @@ run it forks a child (see ``spawn.spawn_fork``), so isolation costs a fork,
 not an interpreter start. The server itself never runs student code and
 holds nothing of the judge: it never imports ``autograder.judge``, the oracle
 or the reference, so a forked child inherits none of them.
+
+It is a child subreaper (see ``reaper``): whatever a run leaves behind,
+even in another session, is re-parented to it and killed after the run.
 """
 
 from __future__ import annotations
@@ -26,15 +29,28 @@ def _preload() -> None:
     import numpy  # noqa: F401
 
     import autograder.probe.session  # noqa: F401
+    from autograder.sandbox import confine, landlock
+
+    # Computed once here, inherited by every forked probe.
+    confine.landlock_readable()
+    landlock.abi_version()
 
 
 def main() -> None:
     """Serve until stdin closes."""
     _preload()
+    from .confine import prepare_namespaces
     from .limits import Limits
+    from .reaper import become_subreaper
     from .runner import run_request
     from .spawn import spawn_fork
+    from .workdir import sandbox_parent
 
+    become_subreaper()
+    try:
+        prepare_namespaces(str(sandbox_parent()))
+    except OSError:
+        pass  # each probe then makes its own namespaces, or reports why it cannot
     control_in = os.fdopen(os.dup(0), "rb")
     control_out = os.fdopen(os.dup(1), "wb")
     # Children get their own stdin/stdout; keep the control pipes off 0 and 1.
@@ -47,6 +63,10 @@ def main() -> None:
                               Limits(**message["limits"]), spawner=spawn_fork)
         control_out.write(json.dumps(outcome.to_dict()).encode() + b"\n")
         control_out.flush()
+    # Nothing is left to flush (the pool removes the working directories'
+    # parent): skip the interpreter's teardown of numpy and matplotlib, which
+    # a fresh server per request would pay every time.
+    os._exit(0)
 
 
 if __name__ == "__main__":

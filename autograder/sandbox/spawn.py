@@ -18,6 +18,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from . import confine
+
 CHILD_ENV = {
     "MPLBACKEND": "Agg",
     "OPENBLAS_NUM_THREADS": "1",
@@ -132,8 +134,9 @@ def _become_probe(workdir: Path, request: dict, channel_w: int, output_w: int) -
     os.dup2(devnull, 0)
     os.dup2(output_w, 1)
     os.dup2(output_w, 2)
-    os.closerange(3, channel_w)
-    os.closerange(channel_w + 1, 1 << 16)
+    keep = sorted({channel_w, *confine.inherited_fds()})
+    for low, high in zip([2, *keep], [*keep, 1 << 16], strict=True):
+        os.closerange(low + 1, high)
     os.chdir(workdir)
     os.environ.clear()
     os.environ.update(child_env(workdir))
