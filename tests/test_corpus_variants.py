@@ -200,6 +200,7 @@ BEHAVIOUR = {
     "f_not_updated": (probe_solve, (TRAP_F, "cost")),
     "goal_test_on_push": (probe_solve, (START_IS_GOAL, "result")),
     "path_reversed": (probe_solve, (HW2_SIMPLE, "path")),
+    "returns_without_search": (probe_solve, (HW2_SIMPLE, "path")),
     "start_missing": (probe_solve, (HW2_SIMPLE, "path")),
     "unreachable_exception": (probe_solve, (GOAL_IN_OBSTACLE, "error")),
 }

@@ -9,6 +9,7 @@ import re
 from pathlib import Path
 
 import pytest
+from corpus.materialize import source_of
 from PIL import Image
 
 from autograder.feedback.report import write_feedback
@@ -16,7 +17,6 @@ from autograder.grade.records import grade_one
 from autograder.grade.submission import Submission
 from autograder.sandbox.limits import Limits
 from autograder.sandbox.pool import ServerPool
-from corpus.materialize import source_of
 
 NAMES = ("reference", "four_connected", "own_tie_break", "bfs_order", "script_injection")
 REFERENCE = Path(__file__).resolve().parents[1] / "solutions" / "P1_astar.py"

@@ -11,13 +11,13 @@ from __future__ import annotations
 from concurrent.futures import ThreadPoolExecutor
 
 import pytest
+from corpus.materialize import source_of
+from corpus.variants import RUBRIC, VARIANTS
 
 from autograder.judge.engine import grade_source
 from autograder.judge.misconceptions import CATALOGUE
 from autograder.judge.rubric import all_tests
 from autograder.sandbox.pool import ServerPool
-from corpus.materialize import source_of
-from corpus.variants import RUBRIC, VARIANTS
 
 BROKEN_STATUS = {
     "syntax_error": "syntax_error", "missing_module": "import_error",

@@ -727,6 +727,18 @@ VARIANTS: dict[str, Variant] = {
     # Labels and expansions are the reference's: heuristic_admissible,
     # efficiency, unreachable, goal_blocked pass. Unsure: replay_8connected
     # fails only if it checks the path too (predicted: it does).
+    # solve() claims success without searching: path [x_init], True. Right
+    # only when the start is the goal; every other solve test (efficiency
+    # included, which counts only a search that reached the goal) and both
+    # integration runs fail.
+    "returns_without_search": Variant(
+        description="solve() sets path to [x_init] and returns True without searching.",
+        kind="bug",
+        misconception=None,
+        patches=(_replace_body("solve", "        self.path = [self.x_init]\n"
+                                        "        return True\n"),),
+        fails=(tests_of("solve") - {"solve.start_is_goal"}) | INTEGRATION,
+    ),
     "path_reversed": Variant(
         description=("solve reverses the list from reconstruct_path, thinking it runs goal to "
                      "start."),

@@ -248,6 +248,16 @@ def _check_efficiency(observations):
     if blocked:
         return blocked
     problem = problem_of(EFFICIENCY)
+    optimal = problem.oracle.optimal_cost()
+    reached = decode_labels(observation["final"].get("g")).get(problem.goal)
+    # Few expansions are only worth points in a search that found the goal.
+    if observation.get("returned") is not True or not isinstance(reached, float) or not close(
+            reached, optimal):
+        return failed(f"Efficiency counts only for a search that reaches the goal at the "
+                      f"optimal cost {optimal:.4g}; this one returned "
+                      f"{observation.get('returned')!r} with g(goal) = "
+                      f"{reached if isinstance(reached, float) else 'no label'}.",
+                      goal_reached=False)
     expanded = [tuple(e["x"]) for e in observation.get("expansions", [])
                 if isinstance(e.get("x"), list)]
     repeated = sorted({s for s in expanded if expanded.count(s) > 1})
@@ -257,7 +267,6 @@ def _check_efficiency(observations):
                       "(Ch. 5).", reexpanded=len(repeated), expansions=len(expanded)).naming(
             name_misconception("no_closed_set", f"{len(repeated)} states were expanded "
                                "more than once."))
-    optimal = problem.oracle.optimal_cost()
     g_star = problem.oracle.cost_to_arrive()
     bound = sum(1 for v in g_star.values() if v <= optimal or close(v, optimal))
     if len(expanded) > bound:
