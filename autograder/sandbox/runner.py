@@ -16,7 +16,7 @@ import selectors
 import signal
 import time
 from collections.abc import Callable
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import reaper
@@ -54,7 +54,10 @@ class RunOutcome:
     layers: list[str] | None = None
 
     def to_dict(self) -> dict:
-        return asdict(self)
+        # Not dataclasses.asdict: it deep-copies the observations (hundreds of
+        # kilobytes of trace) only for them to be serialised at once.
+        return {"load_error": self.load_error, "observations": self.observations,
+                "failures": self.failures, "output": self.output, "layers": self.layers}
 
     @classmethod
     def from_dict(cls, data: dict) -> RunOutcome:

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..rubric import Test
 from ..worlds import HW2_SIMPLE, INTEGRATION_CLUTTERED
-from .solve import judge_optimal, problem_of, solve_case
+from .solve import judge_optimal, solve_case
 
 GROUP = "integration"
 
@@ -13,7 +13,7 @@ def _integration_test(name: str, world, summary: str) -> Test:
     case = solve_case(name, world, group=GROUP)
 
     def check(observations):
-        return judge_optimal(observations[0], problem_of(world))
+        return judge_optimal(observations[0], world)
 
     return Test(f"integration.{name}", GROUP, 5, (case,), check, summary)
 

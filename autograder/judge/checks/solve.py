@@ -34,6 +34,24 @@ GROUP = "solve"
 
 
 @cache
+def optimal_cost(world) -> float | None:
+    """The oracle's optimal cost of a rubric world (computed once per process)."""
+    return problem_of(world).oracle.optimal_cost()
+
+
+@cache
+def cost_to_go(world) -> dict:
+    """h* of every state of a rubric world (computed once per process)."""
+    return problem_of(world).oracle.cost_to_go()
+
+
+@cache
+def cost_to_arrive(world) -> dict:
+    """g* of every state of a rubric world (computed once per process)."""
+    return problem_of(world).oracle.cost_to_arrive()
+
+
+@cache
 def problem_of(world) -> Problem:
     """The judge's problem for a rubric world (built once per process)."""
     if world is lesson.DIJKSTRA_WORLD:
@@ -101,7 +119,7 @@ def _check_replay(observations):
         verdict = failed(f"On an 8-connected world with a wall, your search departs from A* "
                          f"at step {run.step}: {run.problem}.", **evidence)
         return verdict.naming(from_replay(problem, observation, run))
-    verdict = check_path(problem, observation.get("path"), problem.oracle.optimal_cost())
+    verdict = check_path(problem, observation.get("path"), optimal_cost(REPLAY_8))
     if not verdict.passed:
         return failed(verdict.message, **evidence,
                       **verdict.evidence).naming(from_path(verdict.evidence))
@@ -124,7 +142,7 @@ def _check_heuristic(observations):
     if len(labelled) < 2:
         return failed("No g and f labels were found after solve(): keep `cost_to_arrive` and "
                       "`est_cost_through` up to date, the grader reads them.")
-    h_star = problem.oracle.cost_to_go()
+    h_star = cost_to_go(OPTIMAL[1.0])
     h = {s: f[s] - g[s] for s in labelled}
     for s in labelled:
         true = h_star.get(s, float("inf"))
@@ -161,14 +179,15 @@ def _optimal_test(resolution: float) -> Test:
     case = solve_case(f"optimal_res_{resolution:g}", world)
 
     def check(observations):
-        return judge_optimal(observations[0], problem_of(world))
+        return judge_optimal(observations[0], world)
 
     return Test(f"solve.optimal_res_{resolution:g}", GROUP, 2, (case,), check,
                 f"Optimal path on a cluttered world at resolution {resolution:g}.")
 
 
-def judge_optimal(observation: dict, problem: Problem):
-    """Returned True with a valid path of optimal cost."""
+def judge_optimal(observation: dict, world):
+    """Returned True with a valid path of optimal cost on a rubric world."""
+    problem = problem_of(world)
     blocked = solve_blocked(observation)
     if blocked:
         return blocked
@@ -176,7 +195,7 @@ def judge_optimal(observation: dict, problem: Problem):
         return failed(f"solve() returned {observation.get('returned')!r}, but a path from "
                       f"{problem.label(problem.start)} to {problem.label(problem.goal)} exists.",
                       returned=observation.get("returned"))
-    verdict = check_path(problem, observation.get("path"), problem.oracle.optimal_cost())
+    verdict = check_path(problem, observation.get("path"), optimal_cost(world))
     verdict.message += return_note(observation)
     verdict.evidence.update(run_picture_facts(problem, observation))
     if not verdict.passed:
@@ -248,7 +267,7 @@ def _check_efficiency(observations):
     if blocked:
         return blocked
     problem = problem_of(EFFICIENCY)
-    optimal = problem.oracle.optimal_cost()
+    optimal = optimal_cost(EFFICIENCY)
     reached = decode_labels(observation["final"].get("g")).get(problem.goal)
     # Few expansions are only worth points in a search that found the goal.
     if observation.get("returned") is not True or not isinstance(reached, float) or not close(
@@ -267,7 +286,7 @@ def _check_efficiency(observations):
                       "(Ch. 5).", reexpanded=len(repeated), expansions=len(expanded)).naming(
             name_misconception("no_closed_set", f"{len(repeated)} states were expanded "
                                "more than once."))
-    g_star = problem.oracle.cost_to_arrive()
+    g_star = cost_to_arrive(EFFICIENCY)
     bound = sum(1 for v in g_star.values() if v <= optimal or close(v, optimal))
     if len(expanded) > bound:
         return failed(f"solve() expanded {len(expanded)} states; Dijkstra expands at most "
