@@ -35,18 +35,30 @@ def _is_state(v) -> bool:
     return isinstance(v, list) and len(v) == 2 and all(isinstance(c, float) for c in v)
 
 
-def not_run(observation: dict, method: str) -> Verdict | None:
-    """A verdict for a case whose calls could not be made at all, else None."""
+def not_started(observation: dict, during: str, after_constructor: str = "") -> Verdict | None:
+    """A verdict when the submission never got to the graded call, else None.
+
+    ``during`` names what was running (for an exit); ``after_constructor``
+    is appended to the message when the constructor raised.
+    """
     if "missing" in observation:
         return failed(f"Not graded: {observation['missing']}.", missing=True)
     if "exited" in observation:
-        return failed(f"The submission called exit ({observation['exited']}) during the case.",
+        return failed(f"The submission called exit ({observation['exited']}) during {during}.",
                       exited=True)
     if "constructor_raised" in observation:
         error = observation["constructor_raised"]
-        return failed(f"Constructing AStar raised {error['type']}: {error['message']} "
-                      f"(the constructor calls `distance`; {method} could not be called).",
-                      raised=error["type"])
+        return failed(f"Constructing AStar raised {error['type']}: {error['message']}"
+                      f"{after_constructor}.", raised=error["type"])
+    return None
+
+
+def not_run(observation: dict, method: str) -> Verdict | None:
+    """A verdict for a case whose calls could not be made at all, else None."""
+    blocked = not_started(observation, "the case", f" (the constructor calls `distance`; "
+                                                   f"{method} could not be called)")
+    if blocked:
+        return blocked
     if "results" not in observation:
         return failed("The probe sent no usable observation for this case.")
     return None

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from ..misconceptions import name
 from ..verdict import Verdict, failed
+from .common import not_started
 
 NOTE_NOT_BOOL = ("Note: solve() returned a {kind}, not True/False as the docstring asks; "
                  "it was judged by its truth value.")
@@ -11,15 +12,9 @@ NOTE_NOT_BOOL = ("Note: solve() returned a {kind}, not True/False as the docstri
 
 def solve_blocked(observation: dict) -> Verdict | None:
     """A verdict when solve() could not run or raised, else None."""
-    if "missing" in observation:
-        return failed(f"Not graded: {observation['missing']}.", missing=True)
-    if "exited" in observation:
-        return failed(f"The submission called exit ({observation['exited']}) during solve().",
-                      exited=True)
-    if "constructor_raised" in observation:
-        error = observation["constructor_raised"]
-        return failed(f"Constructing AStar raised {error['type']}: {error['message']}.",
-                      raised=error["type"])
+    blocked = not_started(observation, "solve()")
+    if blocked:
+        return blocked
     if "returned" not in observation and not observation.get("raised"):
         return failed("The probe sent no usable observation of solve().")
     error = observation.get("raised")

@@ -79,52 +79,64 @@ def _trace_test(name: str, points: float, world, lesson_rows, cost: float, show_
     case = solve_case(name, world, record="full")
 
     def check(observations):
-        observation = observations[0]
-        problem = problem_of(world)
-        blocked = solve_blocked(observation)
-        if blocked and not observation.get("snapshots"):
-            return blocked
-        run = replay(problem, observation)
-        mine, theirs = tables.student_rows(problem, run, show_h), lesson_rows()
-        marked = tables.first_difference(mine, theirs)
-        table = tables.render(mine, theirs, marked)
-        evidence = {"replay": run.kind, "step": run.step, **run.evidence}
-        if not run.legal:
-            verdict = failed(f"Your search departs from A* at step {run.step}: {run.problem}."
-                             f"\n\n{table}", **evidence)
-            return verdict.naming(from_replay(problem, observation, run))
-        verdict = check_path(problem, observation.get("path"), cost)
-        if not verdict.passed:
-            return failed(f"{verdict.message}\n\n{table}", **evidence,
-                          **verdict.evidence).naming(from_path(verdict.evidence))
+        observation, problem = observations[0], problem_of(world)
+
+        def table(run):
+            mine, theirs = tables.student_rows(problem, run, show_h), lesson_rows()
+            marked = tables.first_difference(mine, theirs)
+            return marked, tables.render(mine, theirs, marked)
+
+        failure, run = replayed(problem, observation, cost, "Your search departs from A*",
+                                lambda r: table(r)[1])
+        if failure:
+            return failure
+        marked, rendered = table(run)
         same = ("Your run matches the lesson's table row for row." if marked is None else
                 f"Your run is a legal A* run; from row {marked} on it differs from the "
                 "lesson's table only by a different legal tie-break.")
-        return passed(f"{summary} {same}{return_note(observation)}\n\n{table}", **evidence)
+        return passed(f"{summary} {same}{return_note(observation)}\n\n{rendered}",
+                      replay=run.kind, step=run.step)
 
     return Test(f"solve.{name}", GROUP, points, (case,), check, summary)
 
 
 # -- replay and heuristic on an 8-connected world --------------------------------
 
-def _check_replay(observations):
-    observation = observations[0]
-    problem = problem_of(REPLAY_8)
+def replayed(problem: Problem, observation: dict, cost: float, lead: str,
+             table=lambda run: ""):
+    """Replay a full-mode run and check its path: (failure or None, the replay).
+
+    ``lead`` opens the message of an illegal run; ``table(run)`` is appended
+    to every failure message (the trace tables, or nothing).
+    """
     blocked = solve_blocked(observation)
     if blocked and not observation.get("snapshots"):
-        return blocked
+        return blocked, None
     run = replay(problem, observation)
     evidence = {"replay": run.kind, "step": run.step, **run.evidence}
     if not run.legal:
-        verdict = failed(f"On an 8-connected world with a wall, your search departs from A* "
-                         f"at step {run.step}: {run.problem}.", **evidence)
-        return verdict.naming(from_replay(problem, observation, run))
-    verdict = check_path(problem, observation.get("path"), optimal_cost(REPLAY_8))
+        verdict = failed(_joined(f"{lead} at step {run.step}: {run.problem}.", table(run)),
+                         **evidence)
+        return verdict.naming(from_replay(problem, observation, run)), run
+    verdict = check_path(problem, observation.get("path"), cost)
     if not verdict.passed:
-        return failed(verdict.message, **evidence,
-                      **verdict.evidence).naming(from_path(verdict.evidence))
+        return failed(_joined(verdict.message, table(run)), **evidence,
+                      **verdict.evidence).naming(from_path(verdict.evidence)), run
+    return None, run
+
+
+def _joined(message: str, table: str) -> str:
+    return f"{message}\n\n{table}" if table else message
+
+
+def _check_replay(observations):
+    observation = observations[0]
+    failure, run = replayed(problem_of(REPLAY_8), observation, optimal_cost(REPLAY_8),
+                            "On an 8-connected world with a wall, your search departs from A*")
+    if failure:
+        return failure
     return passed("Every pop had the lowest f and every label was right after every step."
-                  + return_note(observation), **evidence)
+                  + return_note(observation), replay=run.kind, step=run.step)
 
 
 def _check_heuristic(observations):
