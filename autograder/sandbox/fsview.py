@@ -48,15 +48,17 @@ def interpreter_view() -> View:
     package inside site-packages stays hidden.
     """
     package = os.path.realpath(Path(__file__).resolve().parents[1])
-    candidates = [sysconfig.get_paths()[key] for key in
-                  ("stdlib", "platstdlib", "purelib", "platlib")]
-    candidates += [entry for entry in sys.path if entry and os.path.isabs(entry)]
+    installed = [os.path.realpath(sysconfig.get_paths()[key]) for key in
+                 ("stdlib", "platstdlib", "purelib", "platlib")]
+    candidates = installed + [entry for entry in sys.path if entry and os.path.isabs(entry)]
     library = _outermost([os.path.realpath(p) for p in candidates if os.path.exists(p)])
     hidden = [package]
     # A source checkout installed in editable mode: hide the whole checkout
-    # (solutions/, tests/), unless it is a library tree itself.
+    # (solutions/, tests/) unless the kit sits in an installed tree
+    # (site-packages). Being on sys.path does not count: a test run or a
+    # PYTHONPATH puts the checkout there without making it a library.
     project = os.path.dirname(package)
-    if not any(_inside(project, root) for root in library):
+    if not any(_inside(project, root) for root in installed):
         hidden.append(project)
     library = [p for p in library if p not in hidden]
     return View(tuple(library), tuple(sorted(set(hidden))))
