@@ -23,8 +23,10 @@ from autograder.grade.discover import discover
 from autograder.grade.reap import descendants
 
 FAST = ["reference", "skeleton", "greedy", "syntax_error"]
-CLASS_OF_8 = ["reference", "heapq_lazy", "greedy", "parent_not_updated", "four_connected",
-              "weighted_heuristic", "path_reversed", "skeleton"]
+# unreachable_loop spends its two 5 s budgets: the batch is surely still running
+# when the interrupt tests stop it, however fast the machine is.
+CLASS_OF_8 = ["reference", "unreachable_loop", "greedy", "parent_not_updated",
+              "four_connected", "weighted_heuristic", "path_reversed", "skeleton"]
 GRADE = [sys.executable, "-m", "autograder.cli", "grade"]
 
 
