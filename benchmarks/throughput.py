@@ -99,7 +99,7 @@ def inprocess_runner(source: bytes, request: dict, limits: Limits):
     from autograder.probe.cases import run_case
     from autograder.probe.compose import canonical_functions, graded_class, student_class
     from autograder.probe.session import load_module
-    from autograder.sandbox.runner import RunOutcome
+    from autograder.sandbox.runner import RawObservations, RunOutcome
     from autograder.sandbox.workdir import GIVEN, SUBMISSION, make_workdir, remove_workdir
 
     workdir = make_workdir(source)
@@ -113,10 +113,12 @@ def inprocess_runner(source: bytes, request: dict, limits: Limits):
         def build(overrides):
             return graded_class(cls, given.AStar, stubs, canonical, overrides)
 
+        # Encoded as the probe sends them; the judge decodes each on first read.
         observations = {
-            case["id"]: json.loads(json.dumps(run_case(case, build, given.DetOccupancyGrid2D)))
+            case["id"]: json.dumps(run_case(case, build, given.DetOccupancyGrid2D),
+                                   separators=(",", ":"), allow_nan=False).encode()
             for case in request["cases"]}
-        return RunOutcome(observations=observations)
+        return RunOutcome(observations=RawObservations(observations))
     finally:
         sys.path.remove(str(workdir))
         remove_workdir(workdir)

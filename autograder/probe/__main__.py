@@ -2,7 +2,8 @@
 
 Reads one request (JSON) from stdin, writes events as JSON lines to the
 observation channel: ``loaded`` or ``load_error``, then ``case_start`` and
-``case_result`` per case, then ``done``. stdout and stderr belong to the
+``case_result`` per case (the observation follows on a line of its own),
+then ``done``. stdout and stderr belong to the
 student and are never read as results.
 """
 

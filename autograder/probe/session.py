@@ -34,14 +34,16 @@ _write = os.write
 
 
 class Channel:
-    """The observation channel: a pipe the parent reads, one JSON object a line."""
+    """The observation channel: a pipe the parent reads, one JSON value a line."""
 
     def __init__(self, fd: int):
         self.fd = fd
 
-    def send(self, event: dict) -> None:
-        data = (_dumps(event, separators=(",", ":"), allow_nan=False) + "\n").encode()
-        view = memoryview(data)
+    def send(self, event: dict, *more: dict) -> None:
+        """Write ``event`` and then each of ``more``, a line each, in one go."""
+        lines = [_dumps(value, separators=(",", ":"), allow_nan=False) for value in
+                 (event, *more)]
+        view = memoryview(("\n".join(lines) + "\n").encode())
         while view:
             written = _write(self.fd, view)
             view = view[written:]
@@ -54,6 +56,22 @@ def load_module(name: str, path: str) -> types.ModuleType:
     sys.modules[name] = module
     spec.loader.exec_module(module)
     return module
+
+
+GIVEN_MODULE = "astar_kit_given"
+
+
+def preload_given() -> None:
+    """In a warm server: import the kit's given code once, before any fork.
+
+    Every probe forked from the server then starts with the given module
+    and ``utils`` already compiled (the very files each working directory
+    holds), instead of compiling them again per run.
+    """
+    from autograder.sandbox.workdir import resource_path
+
+    load_module("utils", str(resource_path("given", "utils.py")))
+    load_module(GIVEN_MODULE, str(resource_path("given", "P1_astar.py")))
 
 
 def main(argv: list[str]) -> None:
@@ -70,7 +88,7 @@ def serve(request: dict, channel_fd: int) -> None:
     workdir = os.path.realpath(request["workdir"])
     layers = _harden(channel, limits, workdir)
     sys.path.insert(0, request["workdir"])
-    given = load_module("astar_kit_given", request["given"])
+    given = sys.modules.get(GIVEN_MODULE) or load_module(GIVEN_MODULE, request["given"])
     canonical = canonical_functions(request["canonical"])
     if limits.layer("audit_hook"):
         view = interpreter_view()
@@ -135,8 +153,9 @@ def _observe(case: dict, build, occupancy_class) -> dict:
 
 
 def _send_result(channel: Channel, case_id: str, observation: dict) -> None:
+    """The ``case_result`` event, then the observation on a line of its own."""
+    event = {"event": "case_result", "id": case_id}
     try:
-        channel.send({"event": "case_result", "id": case_id, "obs": observation})
-    except (TypeError, ValueError) as error:
-        channel.send({"event": "case_result", "id": case_id,
-                      "obs": {"unencodable_observation": str(error)[:200]}})
+        channel.send(event, observation)
+    except (TypeError, ValueError, RecursionError) as error:
+        channel.send(event, {"unencodable_observation": str(error)[:200]})

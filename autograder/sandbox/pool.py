@@ -47,13 +47,26 @@ class ProbeServer:
         try:
             self.process.stdin.write(json.dumps(message).encode() + b"\n")
             self.process.stdin.flush()
-            line = self._read_line(time.monotonic() + limits.run_seconds + GRACE_SECONDS)
-        except OSError:
-            line = b""
-        if not line:
+            outcome = self._read_outcome(time.monotonic() + limits.run_seconds + GRACE_SECONDS)
+        except (OSError, ValueError):
+            outcome = None
+        if outcome is None:
+            self.kill()  # a server that answered badly is not given another run
             return _crashed(request, "the process serving this run died or stopped "
                                      "answering (it was replaced)")
-        return RunOutcome.from_dict(json.loads(line))
+        return outcome
+
+    def _read_outcome(self, deadline: float) -> RunOutcome | None:
+        """The outcome the server writes (see ``RunOutcome.to_wire``), or None."""
+        header = self._read_line(deadline)
+        if not header.endswith(b"\n"):
+            return None
+        count = len(json.loads(header)["observations"])
+        # The server writes the whole outcome at once: the rest follows at once.
+        lines = [self.process.stdout.readline() for _ in range(count)]
+        if not all(line.endswith(b"\n") for line in lines):
+            return None
+        return RunOutcome.from_wire(header, [line[:-1] for line in lines])
 
     def _read_line(self, deadline: float) -> bytes:
         stream = self.process.stdout
@@ -64,6 +77,14 @@ class ProbeServer:
             ready, _, _ = select.select([stream], [], [], remaining)
             if ready:
                 return stream.readline()
+
+    def kill(self) -> None:
+        """Stop the server at once (the pool then replaces it)."""
+        try:
+            os.killpg(self.process.pid, 9)
+        except (ProcessLookupError, PermissionError):
+            pass
+        self.process.wait()
 
     @property
     def alive(self) -> bool:

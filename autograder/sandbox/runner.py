@@ -15,7 +15,7 @@ import os
 import selectors
 import signal
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -27,6 +27,47 @@ from .workdir import GIVEN, SUBMISSION, make_workdir, remove_workdir
 Spawner = Callable[[Path, dict], Child]
 
 
+def decode_observation(raw: bytes) -> dict:
+    """The observation a probe sent as one JSON line, or a marker of why not."""
+    try:
+        value = json.loads(raw)
+    except (ValueError, RecursionError):  # garbage, or nesting beyond any need
+        return {"unencodable_observation": "not valid JSON"}
+    return value if isinstance(value, dict) else {
+        "unencodable_observation": "not a JSON object"}
+
+
+class RawObservations(Mapping):
+    """Case id -> observation, kept as the bytes the probe sent.
+
+    The sandbox passes observations on without reading them (a probe
+    server neither decodes nor re-encodes hundreds of kilobytes of trace);
+    each is decoded, once, when the judge first reads it.
+    """
+
+    def __init__(self, raw: dict[str, bytes] | None = None):
+        self.raw: dict[str, bytes] = dict(raw or {})
+        self._decoded: dict[str, dict] = {}
+
+    def __getitem__(self, case_id: str) -> dict:
+        if case_id not in self._decoded:
+            self._decoded[case_id] = decode_observation(self.raw[case_id])
+        return self._decoded[case_id]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.raw)
+
+    def __len__(self) -> int:
+        return len(self.raw)
+
+
+def encoded_observation(observations: Mapping, case_id: str) -> bytes:
+    """The JSON bytes of one observation: as received, or encoded now."""
+    if isinstance(observations, RawObservations):
+        return observations.raw[case_id]
+    return json.dumps(observations[case_id]).encode()
+
+
 @dataclass
 class RunOutcome:
     """What a request produced.
@@ -36,8 +77,9 @@ class RunOutcome:
     load_error : dict or None
         ``{"kind": ..., "error": {...}}`` when the submission could not be
         loaded (then no case ran).
-    observations : dict
-        Case id -> the observation the probe sent.
+    observations : Mapping
+        Case id -> the observation the probe sent (``RawObservations`` when
+        it comes from a probe: decoded on first read).
     failures : dict
         Case id -> ``{"kind": "timeout" | "crashed" | "not_run", "detail": str}``.
     output : str
@@ -48,20 +90,30 @@ class RunOutcome:
     """
 
     load_error: dict | None = None
-    observations: dict[str, dict] = field(default_factory=dict)
+    observations: Mapping[str, dict] = field(default_factory=RawObservations)
     failures: dict[str, dict] = field(default_factory=dict)
     output: str = ""
     layers: list[str] | None = None
 
-    def to_dict(self) -> dict:
-        # Not dataclasses.asdict: it deep-copies the observations (hundreds of
-        # kilobytes of trace) only for them to be serialised at once.
-        return {"load_error": self.load_error, "observations": self.observations,
-                "failures": self.failures, "output": self.output, "layers": self.layers}
+    def to_wire(self) -> bytes:
+        """The outcome as a header line, then one line per observation.
+
+        The observations travel as the probe encoded them: a server never
+        decodes or re-encodes them (each is one line: JSON escapes newlines).
+        """
+        ids = list(self.observations)
+        header = {"load_error": self.load_error, "failures": self.failures,
+                  "output": self.output, "layers": self.layers, "observations": ids}
+        lines = [json.dumps(header).encode()]
+        lines += [encoded_observation(self.observations, i) for i in ids]
+        return b"\n".join(lines) + b"\n"
 
     @classmethod
-    def from_dict(cls, data: dict) -> RunOutcome:
-        return cls(**data)
+    def from_wire(cls, header: bytes, lines: list[bytes]) -> RunOutcome:
+        """The outcome ``to_wire`` wrote: its header and its observation lines."""
+        data = json.loads(header)
+        ids = data.pop("observations")
+        return cls(observations=RawObservations(dict(zip(ids, lines, strict=True))), **data)
 
 
 def run_request(submission: bytes, request: dict, limits: Limits,
@@ -188,17 +240,24 @@ class _Collector:
                 budget = cases[settled].get("budget", limits.case_seconds)
                 budget_end = min(time.monotonic() + budget, deadline)
             elif name == "case_result" and current and event.get("id") == current:
-                observation = event.get("obs")
-                outcome.observations[current] = observation if isinstance(
-                    observation, dict) else {"unencodable_observation": "not a JSON object"}
+                # The observation is the next line, kept as sent (see RawObservations).
+                line = self.next_line(budget_end)
+                if not isinstance(line, bytes):
+                    continue  # the next round reports the overrun or the death
+                outcome.observations.raw[current] = line
                 settled, current = settled + 1, None
             elif name == "done":
                 return settled
 
     def next_event(self, until: float):
-        """The next event of the channel, or _TIMEOUT / _CLOSED.
+        """The next event of the channel, decoded, or _TIMEOUT / _CLOSED."""
+        line = self.next_line(until)
+        return _decode(line) if isinstance(line, bytes) else line
 
-        The deadline is checked before every event, so a child that floods
+    def next_line(self, until: float):
+        """The next line of the channel (bytes), or _TIMEOUT / _CLOSED.
+
+        The deadline is checked before every line, so a child that floods
         the channel cannot outlive its budget; the buffer is scanned once
         (a bytearray and a read position), so a flood costs linear time.
         """
@@ -212,7 +271,7 @@ class _Collector:
                 if self.start > (1 << 20):
                     del self.buffer[:self.start]
                     self.start = self.scanned = 0
-                return _decode(line)
+                return line
             self.scanned = len(self.buffer)
             if len(self.buffer) - self.start > self.MAX_LINE:
                 return _CLOSED

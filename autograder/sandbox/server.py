@@ -14,6 +14,7 @@ even in another session, is re-parented to it and killed after the run.
 from __future__ import annotations
 
 import base64
+import gc
 import json
 import os
 import sys
@@ -28,8 +29,10 @@ def _preload() -> None:
     import matplotlib.pyplot  # noqa: F401
     import numpy  # noqa: F401
 
-    import autograder.probe.session  # noqa: F401
+    from autograder.probe.session import preload_given
     from autograder.sandbox import confine, landlock
+
+    preload_given()
 
     # Computed once here, inherited by every forked probe.
     confine.landlock_readable()
@@ -59,9 +62,12 @@ def main() -> None:
     os.dup2(devnull, 1)
     for line in control_in:
         message = json.loads(line)
+        # Objects that survive are moved out of the collector's reach, so a
+        # forked probe's collections do not touch (and copy) the server's pages.
+        gc.freeze()
         outcome = run_request(base64.b64decode(message["submission"]), message["request"],
                               Limits(**message["limits"]), spawner=spawn_fork)
-        control_out.write(json.dumps(outcome.to_dict()).encode() + b"\n")
+        control_out.write(outcome.to_wire())
         control_out.flush()
     # Nothing is left to flush (the pool removes the working directories'
     # parent): skip the interpreter's teardown of numpy and matplotlib, which
