@@ -13,6 +13,7 @@ import signal
 import subprocess
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import pytest
@@ -21,6 +22,8 @@ from corpus.materialize import materialize
 from autograder.grade.batch import run_batch
 from autograder.grade.discover import discover
 from autograder.grade.reap import descendants
+from autograder.grade.workers import WorkerPool
+from autograder.sandbox.limits import Limits
 
 FAST = ["reference", "skeleton", "greedy", "syntax_error"]
 # unreachable_loop spends its two 5 s budgets: the batch is surely still running
@@ -233,3 +236,31 @@ def test_ctrl_c_stops_promptly_cleanly_and_resumes(tmp_path):
         record = json.loads((out / student / "grading.json").read_text())
         assert "died or stopped answering" not in json.dumps(record)
     rerun_and_check(work, out, done_before)
+
+
+# ------------------------------------------------------------- workers
+
+
+@pytest.mark.skipif(not Path("/proc").is_dir(), reason="needs Linux /proc")
+def test_a_worker_that_dies_costs_one_grader_error_row_and_is_replaced(tmp_path):
+    work = make_class(tmp_path / "class", ["unreachable_loop", "reference"], empty=False)
+    slow, reference = sorted(discover([str(work)]).submissions, key=lambda s: s.student)[::-1]
+    pool = WorkerPool(1)
+    try:
+        (worker,) = list(pool.idle.queue)
+        with ThreadPoolExecutor(1) as executor:
+            future = executor.submit(pool.grade, slow, Limits(), "visible")
+            deadline = time.monotonic() + 60
+            while not any(len(descendants(p)) for p in descendants(worker.process.pid)):
+                assert time.monotonic() < deadline, "the worker never started a probe"
+                time.sleep(0.02)  # a probe runs: the worker is grading the slow student
+            worker.process.kill()
+            record, files = future.result(timeout=60)
+        assert record["student"] == slow.student and record["status"] == "grader_error"
+        assert "grading worker died" in record["message"] and "results.json" in files
+        (replacement,) = list(pool.idle.queue)
+        assert replacement is not worker and replacement.alive
+        record, _ = pool.grade(reference, Limits(), "visible")
+        assert (record["status"], record["total"]) == ("ok", 100)
+    finally:
+        pool.close()

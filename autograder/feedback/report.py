@@ -57,21 +57,21 @@ def shown_tests(record: dict, visibility: str) -> list[Shown]:
     return shown
 
 
-def pictures_for(record: dict, shown: list[Shown], folder: Path) -> None:
-    """Draw a PNG for each failed map case (and the HW2 run); note the file names."""
+def pictures_for(record: dict, shown: list[Shown]) -> dict[str, bytes]:
+    """A PNG for each failed map case (and the HW2 run), by file name; noted on ``shown``."""
     by_test = {t["name"]: t for t in record["tests"]}
+    pictures = {}
     for item in shown:
         evidence = by_test[item.name].get("evidence") or {}
         world = by_name(evidence.get("world", "")) if isinstance(evidence, dict) else None
         wanted = item.name == ALWAYS_PICTURED or not item.passed
         if item.withheld or world is None or not wanted:
             continue
-        png = run_picture(world, evidence.get("path"), evidence.get("expanded") or [],
-                          f"{item.name} - {world.name}")
-        name = f"{item.name}.png"
-        (folder / "img").mkdir(parents=True, exist_ok=True)
-        (folder / "img" / name).write_bytes(png)
-        item.picture = name
+        item.picture = f"{item.name}.png"
+        pictures[item.picture] = run_picture(world, evidence.get("path"),
+                                             evidence.get("expanded") or [],
+                                             f"{item.name} - {world.name}")
+    return pictures
 
 
 def stub_rows(record: dict) -> list[dict]:
@@ -84,21 +84,28 @@ def stub_rows(record: dict) -> list[dict]:
     return rows
 
 
-def write_feedback(folder: Path, record: dict, visibility: str = "visible") -> None:
-    """Write feedback.md, feedback.html and img/*.png for one student."""
+def feedback_files(record: dict, visibility: str = "visible") -> dict[str, bytes]:
+    """feedback.md, feedback.html and img/*.png of one student, by relative path."""
     if visibility not in VISIBILITIES:
         raise ValueError(f"visibility must be one of {VISIBILITIES}, got {visibility!r}")
-    folder.mkdir(parents=True, exist_ok=True)
     shown = shown_tests(record, visibility)
-    pictures_for(record, shown, folder)
+    pictures = pictures_for(record, shown)
     context = {"record": record, "stubs": stub_rows(record), "tests": shown,
                "groups": GROUPS, "visibility": visibility}
-    (folder / "feedback.md").write_text(_templates.get_template("feedback.md.j2")
-                                        .render(**context))
+    markdown = _templates.get_template("feedback.md.j2").render(**context)
     html = _templates.get_template("feedback.html.j2").render(
-        **context, markdown=_markdown, image=lambda name: _data_uri(folder / "img" / name))
-    (folder / "feedback.html").write_text(html)
+        **context, markdown=_markdown, image=lambda name: _data_uri(pictures[name]))
+    files = {f"img/{name}": png for name, png in pictures.items()}
+    return {**files, "feedback.md": markdown.encode(), "feedback.html": html.encode()}
 
 
-def _data_uri(path: Path) -> str:
-    return "data:image/png;base64," + base64.b64encode(path.read_bytes()).decode()
+def write_feedback(folder: Path, record: dict, visibility: str = "visible") -> None:
+    """Write feedback.md, feedback.html and img/*.png for one student."""
+    for name, data in feedback_files(record, visibility).items():
+        path = folder / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_bytes(data)
+
+
+def _data_uri(png: bytes) -> str:
+    return "data:image/png;base64," + base64.b64encode(png).decode()

@@ -6,38 +6,33 @@ is graded and written as soon as they are done. The class files (grades.csv,
 tests.csv) are then rebuilt from the records, so a batch interrupted at any
 point and run again ends with exactly one row per student.
 
+Students are graded in worker processes (``workers``), one per job, each
+with its own warm probe server, so that the probes, the judging and the
+rendering use every core. Only this process's main thread writes to the
+output folder.
+
 On an interrupt (Ctrl-C, SIGTERM) the batch stops at once: nothing more is
 written (a student whose runs were cut short would otherwise be saved with
-wrong scores), every probe process is killed, and the interrupt propagates.
+wrong scores), every worker and probe process is killed, and the interrupt
+propagates.
 """
 
 from __future__ import annotations
 
 import sys
-import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
-from autograder.judge.engine import Runner
 from autograder.sandbox.limits import Limits
-from autograder.sandbox.pool import ServerPool
-from autograder.sandbox.runner import run_request
 
 from . import reap
 from .outputs import read_record, write_class_files, write_student
-from .records import digest, grade_one, rubric_version, source_of
+from .records import digest, rubric_version, source_of
 from .submission import Submission
+from .workers import WorkerPool
 
 Progress = Callable[[Submission, "dict | None"], None]
-
-
-class Interrupted(BaseException):
-    """Raised in a grading thread once the batch is stopping.
-
-    A BaseException, so that ``grade_one``'s guard (which turns the grader's
-    own errors into a ``grader_error`` row) does not save a half-graded student.
-    """
 
 
 def is_done(out: Path, submission: Submission) -> bool:
@@ -61,8 +56,9 @@ def run_batch(submissions: list[Submission], out: Path, jobs: int, force: bool,
               warm: bool = True, visibility: str = "visible") -> list[dict]:
     """Grade every submission not already done; return all records, sorted.
 
-    With ``warm`` (the default) each job has a warm probe server that forks
-    one child per run; without it every run starts a fresh interpreter.
+    Each job is a worker process; with ``warm`` (the default) it has a warm
+    probe server that forks one child per run, without it every run starts
+    a fresh interpreter.
     ``progress(submission, record)`` is called per student as they finish
     (``record`` None: skipped, already graded). ``visibility`` is that of
     hidden tests in results.json and the feedback pages (``visible`` or
@@ -95,39 +91,24 @@ def _grade_all(todo: list[Submission], out: Path, jobs: int, limits: Limits,
                progress: Progress | None, warm: bool, visibility: str) -> None:
     jobs = max(1, min(jobs, len(todo)))
     spare = frozenset(reap.children())  # a host process's own children are not ours
-    stop = threading.Event()
-    servers = ServerPool(jobs) if warm else None
-    runner = _stoppable(servers.run if servers else run_request, stop)
+    workers = WorkerPool(jobs, warm)
+    # Threads only wait on the workers: the work itself is in the processes.
     executor = ThreadPoolExecutor(max_workers=jobs, thread_name_prefix="astar-grade")
     try:
-        futures = {executor.submit(grade_one, s, limits, runner): s for s in todo}
+        futures = {executor.submit(workers.grade, s, limits, visibility): s for s in todo}
         # Records are written here, in the main thread, and only here: once an
         # interrupt leaves this loop, nothing else reaches the disk.
         for future in as_completed(futures):
-            record = future.result()
-            write_student(out, record, visibility)
+            record, files = future.result()
+            write_student(out, record, visibility, files)
             if progress:
                 progress(futures[future], record)
     except BaseException:
-        stop.set()
-        reap.kill_descendants(spare)  # in-flight runs end now, as crashes nobody saves
+        workers.stop()
+        reap.kill_descendants(spare)  # workers, servers and probes end now; nobody saves
         executor.shutdown(wait=True, cancel_futures=True)
-        reap.kill_descendants(spare)  # and the servers the pool started to replace them
+        reap.kill_descendants(spare)  # anything started meanwhile
         raise
     finally:
         executor.shutdown(wait=True, cancel_futures=True)
-        if servers:
-            servers.close()
-
-
-def _stoppable(runner: Runner, stop: threading.Event) -> Runner:
-    """``runner`` that refuses to start, or to return, once ``stop`` is set."""
-    def run(source: bytes, request: dict, limits: Limits):
-        if stop.is_set():
-            raise Interrupted
-        outcome = runner(source, request, limits)
-        if stop.is_set():
-            raise Interrupted
-        return outcome
-
-    return run
+        workers.close()

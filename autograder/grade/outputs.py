@@ -59,13 +59,26 @@ def gradescope_results(record: dict, visibility: str = "visible") -> dict:
             "tests": tests}
 
 
-def write_student(out: Path, record: dict, visibility: str = "visible") -> None:
-    """Write a student's results.json and feedback, then the record that marks them done."""
-    from autograder.feedback.report import write_feedback
+def student_files(record: dict, visibility: str = "visible") -> dict[str, bytes]:
+    """Every file of a student's folder but the record, by relative path.
 
+    Rendering (pictures, pages) is the costly part of writing a student, and
+    needs no disk: a worker process renders, the batch writes.
+    """
+    from autograder.feedback.report import feedback_files
+
+    return {"results.json": dumps(gradescope_results(record, visibility)).encode(),
+            **feedback_files(record, visibility)}
+
+
+def write_student(out: Path, record: dict, visibility: str = "visible",
+                  files: dict[str, bytes] | None = None) -> None:
+    """Write a student's files (``student_files``, rendered now unless given),
+    then the record that marks them done."""
     folder = out / record["student"]
-    atomic_write(folder / "results.json", dumps(gradescope_results(record, visibility)))
-    write_feedback(folder, record, visibility)
+    files = student_files(record, visibility) if files is None else files
+    for name, data in files.items():
+        atomic_write(folder / name, data)
     atomic_write(folder / RECORD, dumps(record))
 
 
