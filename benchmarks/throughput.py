@@ -14,8 +14,11 @@ nothing about the grader) and reports:
   submissions, for comparison;
 - the in-process floor: the very same requests on the reference, run by the
   probe's case runner inside this process (no isolation at all), then judged;
-  and warm isolation on the same reference requests, so that the difference
-  is the isolation overhead per submission;
+  and warm isolation on the same reference requests, the two in turns, so
+  that the median of the paired differences is the isolation overhead per
+  submission (wall clock and CPU);
+- for each batch, the share of CPU time the hypervisor stole (a virtual
+  machine's second core may be worth much less than a core);
 - when the kit has ``astar-kit nbgrader init``: ``nbgrader autograde`` on the
   same submissions (the kit's course, whose cells call the same judge) against
   ``astar-kit grade`` on that same nbgrader tree, as a ratio.
@@ -31,6 +34,7 @@ import json
 import os
 import platform
 import shutil
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -81,31 +85,37 @@ def time_batch(class_dir: Path, jobs: int, warm: bool, limit: int | None = None)
     """Grade the class into a fresh folder, as ``astar-kit grade`` does; time it."""
     submissions = discover([str(class_dir)]).submissions[:limit]
     with tempfile.TemporaryDirectory(prefix="astar-bench-") as out:
+        counters = cpu_times()
         started = time.perf_counter()
         records = run_batch(submissions, Path(out), jobs=jobs, force=True, warm=warm)
         graded = time.perf_counter() - started
+        steal = steal_share(counters, cpu_times())
         write_summary(Path(out), records)
         summary = time.perf_counter() - started - graded
         grades = (Path(out) / "grades.csv").read_text()
-    return {"n": len(submissions), "seconds": graded, "summary": summary, "grades": grades}
+    return {"n": len(submissions), "seconds": graded, "summary": summary, "grades": grades,
+            "steal": steal}
 
 
 def inprocess_runner(source: bytes, request: dict, limits: Limits):
     """Serve a request the way the probe does, but in this process: no isolation.
 
     The same loading, class composition, case runner and JSON encoding as a
-    probe process; only the process, the sandbox and the limits are missing.
+    probe process, and, like a warm server, the kit's given code imported
+    once; only the process, the sandbox and the limits are missing.
     """
     from autograder.probe.cases import run_case
     from autograder.probe.compose import canonical_functions, graded_class, student_class
-    from autograder.probe.session import load_module
+    from autograder.probe.session import GIVEN_MODULE, load_module, preload_given
     from autograder.sandbox.runner import RawObservations, RunOutcome
-    from autograder.sandbox.workdir import GIVEN, SUBMISSION, make_workdir, remove_workdir
+    from autograder.sandbox.workdir import SUBMISSION, make_workdir, remove_workdir
 
+    if GIVEN_MODULE not in sys.modules:
+        preload_given()
     workdir = make_workdir(source)
     sys.path.insert(0, str(workdir))
     try:
-        given = load_module("astar_kit_given", str(workdir / GIVEN))
+        given = sys.modules[GIVEN_MODULE]
         canonical = canonical_functions(request["canonical"])
         cls = student_class(load_module("P1_astar", str(workdir / SUBMISSION)))
         stubs = tuple(request["student_stubs"])
@@ -124,13 +134,57 @@ def inprocess_runner(source: bytes, request: dict, limits: Limits):
         remove_workdir(workdir)
 
 
-def time_reference(count: int, runner) -> tuple[float, list[float]]:
-    """Grade the reference ``count`` times with ``runner`` (no files written)."""
+def compare_isolation(count: int, servers: ServerPool) -> dict:
+    """Grade the reference ``count`` times in process and through a warm server, in turns.
+
+    Runs alternate (floor, warm, floor, warm, ...), so a change of load on
+    the machine hits both alike; the overhead is the median of the paired
+    differences. CPU is counted too: this process's, plus, for the warm
+    runs, the server's and that of the probes it forked and reaped.
+    """
     submission = Submission("reference", REFERENCE, str(REFERENCE))
-    grade_one(submission, Limits(), runner)  # warm-up: imports, caches, first fork
-    started = time.perf_counter()
-    totals = [grade_one(submission, Limits(), runner)["total"] for _ in range(count)]
-    return time.perf_counter() - started, totals
+    runners = {"floor": inprocess_runner, "warm": servers.run}
+    for runner in runners.values():  # warm-up: imports, caches, first fork
+        grade_one(submission, Limits(), runner)
+    (server,) = servers.pids()
+    wall = {name: [] for name in runners}
+    cpu = {name: [] for name in runners}
+    totals = {name: set() for name in runners}
+    for _ in range(count):
+        for name, runner in runners.items():
+            cpu_before = time.process_time() + process_cpu(server)
+            started = time.perf_counter()
+            totals[name].add(grade_one(submission, Limits(), runner)["total"])
+            wall[name].append(time.perf_counter() - started)
+            cpu[name].append(time.process_time() + process_cpu(server) - cpu_before)
+    if totals["floor"] != totals["warm"] or len(totals["floor"]) != 1:
+        print(f"WARNING: the floor and the warm runs scored differently: {totals}",
+              file=sys.stderr)
+    pairs = [w - f for w, f in zip(wall["warm"], wall["floor"], strict=True)]
+    cpu_pairs = [w - f for w, f in zip(cpu["warm"], cpu["floor"], strict=True)]
+    return {"n": count, "floor": statistics.median(wall["floor"]),
+            "warm": statistics.median(wall["warm"]), "overhead": statistics.median(pairs),
+            "floor_cpu": statistics.median(cpu["floor"]),
+            "warm_cpu": statistics.median(cpu["warm"]),
+            "overhead_cpu": statistics.median(cpu_pairs)}
+
+
+def process_cpu(pid: int) -> float:
+    """CPU seconds of ``pid`` and of the children it has reaped (Linux /proc)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    ticks = sum(int(value) for value in fields[11:15])  # utime stime cutime cstime
+    return ticks / os.sysconf("SC_CLK_TCK")
+
+
+def cpu_times() -> list[int]:
+    """The machine's CPU counters (the first line of /proc/stat)."""
+    return [int(value) for value in Path("/proc/stat").read_text().split("\n")[0].split()[1:]]
+
+
+def steal_share(before: list[int], after: list[int]) -> float:
+    """The share of CPU time the hypervisor took (steal) between two readings."""
+    deltas = [b - a for a, b in zip(before, after, strict=False)]
+    return deltas[7] / max(1, sum(deltas[:8]))
 
 
 def check_same_grades(batches: list[tuple[str, dict]]) -> None:
@@ -199,25 +253,27 @@ def per_sub(result: dict) -> str:
     return f"{1000 * result['seconds'] / result['n']:.0f}"
 
 
-def report(args, kinds, batches, floor, warm_ref, nb) -> str:
+def report(args, kinds, batches, isolation, nb) -> str:
     lines = [f"Class: {args.size} submissions ({', '.join(f'{v} {k}' for k, v in kinds.items())})"
              f"; machine: {os.cpu_count()} cores, Python {platform.python_version()}, "
              f"{platform.machine()}.", "",
-             "| mode | submissions | seconds | submissions/s | ms/submission |",
-             "|---|---:|---:|---:|---:|"]
+             "| mode | submissions | seconds | submissions/s | ms/submission | CPU steal |",
+             "|---|---:|---:|---:|---:|---:|"]
     for label, result in batches:
         lines.append(f"| {label} | {result['n']} | {result['seconds']:.1f} | {rate(result)} | "
-                     f"{per_sub(result)} |")
-    for label, (seconds, count) in (("in-process floor, reference, no isolation", floor),
-                                    ("warm isolation, reference, --jobs 1", warm_ref)):
-        lines.append(f"| {label} | {count} | {seconds:.1f} | {count / seconds:.2f} | "
-                     f"{1000 * seconds / count:.0f} |")
-    overhead = 1000 * (warm_ref[0] / warm_ref[1] - floor[0] / floor[1])
-    lines += ["", f"Isolation overhead per submission (warm - floor, same reference requests): "
-                  f"{overhead:.0f} ms. Summary page: {batches[0][1]['summary']:.2f} s."]
+                     f"{per_sub(result)} | {100 * result['steal']:.0f}% |")
+    ms = {key: 1000 * value for key, value in isolation.items() if key != "n"}
+    lines += ["", f"The reference graded {isolation['n']} times in process (no isolation) and "
+                  "through a warm server, in turns; medians per submission:", "",
+              "| | wall ms | CPU ms |", "|---|---:|---:|",
+              f"| in-process floor | {ms['floor']:.0f} | {ms['floor_cpu']:.0f} |",
+              f"| warm isolation | {ms['warm']:.0f} | {ms['warm_cpu']:.0f} |",
+              f"| **isolation overhead** (median of paired differences) | "
+              f"**{ms['overhead']:.0f}** | **{ms['overhead_cpu']:.0f}** |", "",
+              f"Summary page: {batches[0][1]['summary']:.2f} s. CPU steal: the share of the "
+              "machine's CPU time its hypervisor gave to others during the mode."]
     if nb is None:
-        lines.append("nbgrader comparison: skipped (`astar-kit nbgrader init` is not there yet"
-                     " or --skip-nbgrader).")
+        lines.append("nbgrader comparison: skipped (--skip-nbgrader).")
     else:
         lines.append(f"nbgrader autograde on the same {nb['n']} submissions: "
                      f"{nb['nbgrader']:.1f} s; astar-kit grade --jobs {nb['jobs']} on that "
@@ -245,17 +301,13 @@ def main(argv: list[str] | None = None) -> int:
             batches.append((label, time_batch(class_dir, jobs, warm, limit)))
         check_same_grades(batches)
         print("timing: reference in process and warm ...", file=sys.stderr, flush=True)
-        floor_seconds, floor_totals = time_reference(args.sample, inprocess_runner)
         with ServerPool(1) as servers:
-            warm_seconds, warm_totals = time_reference(args.sample, servers.run)
-        if floor_totals != warm_totals:
-            print("WARNING: the floor and the warm runs scored differently", file=sys.stderr)
+            isolation = compare_isolation(args.sample, servers)
         nb = None
         if nbgrader_available() and not args.skip_nbgrader:
             print("timing: nbgrader autograde ...", file=sys.stderr, flush=True)
             nb = time_nbgrader(class_dir, args.size, jobs=2)
-    print(report(args, kinds, batches, (floor_seconds, args.sample),
-                 (warm_seconds, args.sample), nb))
+    print(report(args, kinds, batches, isolation, nb))
     return 0
 
 

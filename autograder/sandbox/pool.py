@@ -145,6 +145,10 @@ class ServerPool:
             self.idle.put(server)
         return outcome
 
+    def pids(self) -> list[int]:
+        """The process ids of the idle servers (for measuring what they cost)."""
+        return [server.process.pid for server in list(self.idle.queue)]
+
     def close(self) -> None:
         while not self.idle.empty():
             self.idle.get().close()
