@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cache
 
 from autograder.sandbox.limits import Limits
 from autograder.sandbox.runner import RunOutcome, run_request
@@ -73,8 +74,12 @@ class SubmissionResult:
 
 def canonical_sources(exclude: tuple[str, ...]) -> dict[str, str]:
     """The kit's versions of the stubs not taken from the student."""
-    return {name: resource_path("canonical", f"{name}.py").read_text()
-            for name in CANONICAL if name not in exclude}
+    return {name: _canonical_source(name) for name in CANONICAL if name not in exclude}
+
+
+@cache
+def _canonical_source(name: str) -> str:
+    return resource_path("canonical", f"{name}.py").read_text()
 
 
 def grade_source(student: str, source: bytes, limits: Limits | None = None,
