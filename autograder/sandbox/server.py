@@ -1,11 +1,13 @@
 """The warm probe server: ``python -I -m autograder.sandbox.server``.
 
-It imports numpy, matplotlib and the probe once, then serves requests read
-as JSON lines on stdin, answering each with a JSON line on stdout. For each
-run it forks a child (see ``spawn.spawn_fork``), so isolation costs a fork,
-not an interpreter start. The server itself never runs student code and
-holds nothing of the judge: it never imports ``autograder.judge``, the oracle
-or the reference, so a forked child inherits none of them.
+It imports numpy, matplotlib, the probe and the kit's given code (the
+released skeleton's helpers, never a canonical stub) once, then serves
+requests read as JSON lines on stdin, answering each with an outcome on
+stdout (``RunOutcome.to_wire``). For each run it forks a child (see
+``spawn.spawn_fork``), so isolation costs a fork, not an interpreter start.
+The server itself never runs student code and holds nothing of the judge:
+it never imports ``autograder.judge``, the oracle or the reference, so a
+forked child inherits none of them.
 
 It is a child subreaper (see ``reaper``): whatever a run leaves behind,
 even in another session, is re-parented to it and killed after the run.
