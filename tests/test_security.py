@@ -16,6 +16,8 @@ import dis
 import hashlib
 import os
 import socket
+import subprocess
+import sys
 import threading
 import time
 import uuid
@@ -359,6 +361,63 @@ def test_the_wall_timeout_kills_the_whole_process_group(pool):
     assert attempt.failure["kind"] == "timeout"
     pid = int(attempt.outcome.output.split("CHILD", 1)[1].split()[0])
     assert not alive(pid)
+
+
+HANGING_GRADER = """
+import sys
+sys.path.insert(0, {tests!r})
+from adversarial import layers
+from autograder.sandbox.limits import Limits
+from autograder.sandbox.pool import ServerPool
+
+pool = ServerPool(1)
+print(pool.pids()[0], flush=True)
+pool.run(layers.submission("while True: pass"), layers.request(budget=60), Limits())
+"""
+
+
+def test_killing_the_grader_ends_its_server_and_probe_at_once(tmp_path):
+    grader = subprocess.Popen(
+        [sys.executable, "-c", HANGING_GRADER.format(tests=str(REPO / "tests"))],
+        stdout=subprocess.PIPE, text=True)
+    try:
+        server = int(grader.stdout.readline())
+        deadline = time.monotonic() + 60
+        while not (probes := _probes_of(server)):  # the case is running
+            assert time.monotonic() < deadline, "the probe never started"
+            time.sleep(0.05)
+        grader.kill()
+        grader.wait()
+        # The server is in a session of its own and the case had 60 s to go:
+        # only dying with its parent ends both within seconds.
+        assert [p for p in [server, *probes] if alive(p)] == []
+    finally:
+        grader.kill()
+        grader.wait()
+
+
+def test_a_server_whose_starter_dies_while_it_starts_leaves_too():
+    grader = subprocess.Popen(
+        [sys.executable, "-c", HANGING_GRADER.format(tests=str(REPO / "tests"))],
+        stdout=subprocess.PIPE, text=True)
+    try:
+        server = int(grader.stdout.readline())
+        grader.kill()  # the server is still importing numpy and matplotlib
+        grader.wait()
+        assert not alive(server, settle=20.0)
+    finally:
+        grader.kill()
+        grader.wait()
+
+
+def _probes_of(server: int) -> list[int]:
+    """The server's forked probes (not, say, a tool matplotlib runs while it starts)."""
+    try:
+        children = Path(f"/proc/{server}/task/{server}/children").read_text().split()
+        command = Path(f"/proc/{server}/cmdline").read_bytes()
+        return [int(p) for p in children if Path(f"/proc/{p}/cmdline").read_bytes() == command]
+    except OSError:
+        return []
 
 
 @needs_root

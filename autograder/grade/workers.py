@@ -150,10 +150,14 @@ def serve(warm: bool) -> None:
         while True:
             try:
                 submission, limits, visibility = pickle.load(requests)
-            except EOFError:
-                return
-            pickle.dump(grade(submission, limits, visibility, runner), replies)
-            replies.flush()
+            except (EOFError, pickle.UnpicklingError):
+                return  # the batch is done, or gone
+            graded = grade(submission, limits, visibility, runner)
+            try:
+                pickle.dump(graded, replies)
+                replies.flush()
+            except BrokenPipeError:
+                return  # the batch is gone: nobody is left to tell
     finally:
         if servers:
             servers.close()

@@ -17,6 +17,7 @@ matplotlib.use("Agg")
 from autograder.sandbox.confine import confine  # noqa: E402
 from autograder.sandbox.fsview import interpreter_view  # noqa: E402
 from autograder.sandbox.limits import Limits, apply_limits  # noqa: E402
+from autograder.sandbox.reaper import die_with_parent  # noqa: E402
 
 from . import encode, guard  # noqa: E402
 from .cases import run_case  # noqa: E402
@@ -86,7 +87,7 @@ def serve(request: dict, channel_fd: int) -> None:
     limits = Limits(**request["limits"])
     channel = Channel(channel_fd)
     workdir = os.path.realpath(request["workdir"])
-    layers = _harden(channel, limits, workdir)
+    layers = _harden(channel, limits, workdir, request.get("parent"))
     sys.path.insert(0, request["workdir"])
     given = sys.modules.get(GIVEN_MODULE) or load_module(GIVEN_MODULE, request["given"])
     canonical = canonical_functions(request["canonical"])
@@ -110,14 +111,18 @@ def serve(request: dict, channel_fd: int) -> None:
     os._exit(0)
 
 
-def _harden(channel: Channel, limits: Limits, workdir: str) -> list[str]:
+def _harden(channel: Channel, limits: Limits, workdir: str, parent: int | None) -> list[str]:
     """Apply the kernel layers, then the rlimits; on failure report and exit.
 
     The rlimits come after the privilege drop: RLIMIT_NPROC counts the
-    processes of the user the probe has become.
+    processes of the user the probe has become. The probe dies with the
+    process serving it (``parent``), and exits now if that one is gone.
     """
     try:
         layers = confine(limits, workdir)
+        die_with_parent()  # after the privilege drop, which would clear it
+        if parent is not None and os.getppid() != parent:
+            os._exit(0)  # the server ended before the request to die with it was made
         apply_limits(limits)
     except OSError as error:
         channel.send({"event": "load_error", "kind": "sandbox_error",

@@ -8,6 +8,7 @@ reported as crashed: nothing is lost and nothing hangs.
 
 from __future__ import annotations
 
+import atexit
 import base64
 import json
 import os
@@ -21,21 +22,38 @@ import time
 
 from .limits import Limits, limits_to_dict
 from .runner import RunOutcome
+from .server import STARTER_ENV
 from .spawn import CHILD_ENV
 from .workdir import PARENT_ENV, new_sandbox_parent
 
 GRACE_SECONDS = 30.0
+_shared: dict[str, str] = {}
+
+
+def _matplotlib_config() -> str:
+    """One matplotlib configuration folder for every server of this process.
+
+    Matplotlib builds its font list in it on first import; sharing the
+    folder builds it once instead of at every server start.
+    """
+    if "dir" not in _shared:
+        _shared["dir"] = tempfile.mkdtemp(prefix="astar-mpl-")
+        atexit.register(shutil.rmtree, _shared["dir"], ignore_errors=True)
+    return _shared["dir"]
 
 
 class ProbeServer:
-    """One warm server process and its control pipes."""
+    """One warm server process and its control pipes.
+
+    The server dies with the thread that started it (``PR_SET_PDEATHSIG``):
+    start servers from a thread that outlives them.
+    """
 
     def __init__(self):
-        self.config_dir = tempfile.mkdtemp(prefix="astar-mpl-")
+        config = _matplotlib_config()
         self.sandbox_dir = new_sandbox_parent()
-        env = {"PATH": "/usr/bin:/bin", "HOME": self.config_dir,
-               "MPLCONFIGDIR": self.config_dir, PARENT_ENV: str(self.sandbox_dir),
-               **CHILD_ENV}
+        env = {"PATH": "/usr/bin:/bin", "HOME": config, "MPLCONFIGDIR": config,
+               PARENT_ENV: str(self.sandbox_dir), STARTER_ENV: str(os.getpid()), **CHILD_ENV}
         self.process = subprocess.Popen(
             [sys.executable, "-I", "-m", "autograder.sandbox.server"],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE, env=env, start_new_session=True)
@@ -103,8 +121,7 @@ class ProbeServer:
                 stream.close()
             except OSError:
                 pass
-        for folder in (self.config_dir, self.sandbox_dir):
-            shutil.rmtree(folder, ignore_errors=True)
+        shutil.rmtree(self.sandbox_dir, ignore_errors=True)
 
 
 def run_fresh(submission: bytes, request: dict, limits: Limits) -> RunOutcome:

@@ -5,7 +5,9 @@ Killing the probe's process group misses a process that called ``setsid``
 itself a *child subreaper* (``prctl(PR_SET_CHILD_SUBREAPER)``): every orphan
 among its descendants is re-parented to it instead of to init, so after a
 run every leftover process is, or will become, its child. ``kill_descendants``
-kills and reaps them until none is left.
+kills and reaps them until none is left. And each serving process and probe
+asks to die with its parent (``die_with_parent``), so killing the grader
+ends every process below it at once.
 """
 
 from __future__ import annotations
@@ -14,7 +16,7 @@ import ctypes
 import os
 import signal
 
-_PR_SET_CHILD_SUBREAPER = 36
+_PR_SET_PDEATHSIG, _PR_SET_CHILD_SUBREAPER = 1, 36
 MAX_ROUNDS = 1000
 
 _state = {"subreaper": False}
@@ -29,6 +31,19 @@ def become_subreaper() -> bool:
         ok = False
     _state["subreaper"] = ok
     return ok
+
+
+def die_with_parent() -> bool:
+    """Have the kernel SIGKILL this process when the thread that started it ends.
+
+    A change of user clears the request: a probe makes it after dropping
+    privileges. False if the kernel refuses.
+    """
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        return libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) == 0
+    except (OSError, AttributeError):
+        return False
 
 
 def is_subreaper() -> bool:

@@ -158,7 +158,8 @@ def _serve(submission: bytes, request: dict, limits: Limits, outcome: RunOutcome
     workdir = make_workdir(submission, (limits.sandbox_uid, limits.sandbox_gid)
                            if dropping else None)
     payload = {**request, "workdir": str(workdir), "submission": str(workdir / SUBMISSION),
-               "given": str(workdir / GIVEN), "limits": limits_to_dict(limits)}
+               "given": str(workdir / GIVEN), "limits": limits_to_dict(limits),
+               "parent": os.getpid()}
     reaping = limits.layer("reap_escapees") and reaper.is_subreaper()
     child = spawner(workdir, payload)
     collector = _Collector(child, limits.output_bytes)

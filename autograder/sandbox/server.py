@@ -21,6 +21,9 @@ import json
 import os
 import sys
 
+# The pid of the process that started the server (set by ``pool``).
+STARTER_ENV = "ASTAR_KIT_SERVER_STARTER"
+
 
 def _preload() -> None:
     """Import what every probe needs, before the first fork."""
@@ -42,7 +45,12 @@ def _preload() -> None:
 
 
 def main() -> None:
-    """Serve until stdin closes."""
+    """Serve until stdin closes, or until the process that started it ends."""
+    from .reaper import die_with_parent
+
+    die_with_parent()
+    if str(os.getppid()) != os.environ.get(STARTER_ENV, str(os.getppid())):
+        os._exit(0)  # it ended before the request to die with it was made
     _preload()
     from .confine import prepare_namespaces
     from .limits import Limits
