@@ -22,8 +22,10 @@ from corpus.materialize import materialize
 from autograder.grade.batch import run_batch
 from autograder.grade.discover import discover
 from autograder.grade.reap import descendants
+from autograder.grade.submission import Submission
 from autograder.grade.workers import WorkerPool
 from autograder.sandbox.limits import Limits
+from autograder.sandbox.pool import ServerPool
 
 FAST = ["reference", "skeleton", "greedy", "syntax_error"]
 # unreachable_loop spends its two 5 s budgets: the batch is surely still running
@@ -31,6 +33,7 @@ FAST = ["reference", "skeleton", "greedy", "syntax_error"]
 CLASS_OF_8 = ["reference", "unreachable_loop", "greedy", "parent_not_updated",
               "four_connected", "weighted_heuristic", "path_reversed", "skeleton"]
 GRADE = [sys.executable, "-m", "autograder.cli", "grade"]
+REFERENCE = Path(__file__).resolve().parents[1] / "solutions" / "P1_astar.py"
 
 
 def make_class(root: Path, names: list[str], empty: bool = True) -> Path:
@@ -39,8 +42,7 @@ def make_class(root: Path, names: list[str], empty: bool = True) -> Path:
         folder = root / name
         folder.mkdir(parents=True)
         if name == "reference":
-            source = (Path(__file__).resolve().parents[1] / "solutions" / "P1_astar.py")
-            (folder / "P1_astar.py").write_bytes(source.read_bytes())
+            (folder / "P1_astar.py").write_bytes(REFERENCE.read_bytes())
         else:
             materialize(root, [name])
     if empty:
@@ -264,3 +266,25 @@ def test_a_worker_that_dies_costs_one_grader_error_row_and_is_replaced(tmp_path)
         assert (record["status"], record["total"]) == ("ok", 100)
     finally:
         pool.close()
+
+
+def test_feedback_that_cannot_be_drawn_keeps_the_row_and_the_scores(monkeypatch):
+    from autograder.grade import workers
+
+    reference = Submission("reference", REFERENCE, str(REFERENCE))
+
+    def broken_pages(record, visibility):
+        raise RuntimeError("no font")
+
+    monkeypatch.setattr(workers, "student_files", broken_pages)
+    with ServerPool(1) as servers:
+        record, files = workers.grade(reference, Limits(), "visible", servers.run)
+    assert (record["status"], record["total"]) == ("grader_error", 100)
+    assert "feedback pages could not be drawn (RuntimeError: no font)" in record["message"]
+    assert json.loads(files["results.json"])["score"] == 100
+    assert list(files) == ["results.json"]
+
+
+def test_an_unknown_visibility_is_refused_before_any_grading(tmp_path):
+    with pytest.raises(ValueError, match="visibility"):
+        run_batch([], tmp_path, jobs=1, force=False, visibility="never")

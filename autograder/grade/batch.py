@@ -64,6 +64,10 @@ def run_batch(submissions: list[Submission], out: Path, jobs: int, force: bool,
     hidden tests in results.json and the feedback pages (``visible`` or
     ``after_published``).
     """
+    from autograder.feedback.report import VISIBILITIES
+
+    if visibility not in VISIBILITIES:  # checked here: a worker would fail on every student
+        raise ValueError(f"visibility must be one of {VISIBILITIES}, got {visibility!r}")
     limits = limits or Limits()
     out.mkdir(parents=True, exist_ok=True)
     todo = pending(submissions, out, force)

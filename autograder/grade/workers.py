@@ -24,7 +24,7 @@ import sys
 from autograder.judge.engine import Runner
 from autograder.sandbox.limits import Limits
 
-from .outputs import student_files
+from .outputs import dumps, gradescope_results, student_files
 from .records import empty_result, grade_one, record_of
 from .submission import Submission
 
@@ -40,9 +40,20 @@ class Stopped(BaseException):
 
 
 def grade(submission: Submission, limits: Limits, visibility: str, runner: Runner) -> Graded:
-    """The record of ``submission`` and its rendered files (see ``student_files``)."""
+    """The record of ``submission`` and its rendered files (see ``student_files``).
+
+    Drawing the feedback reads what the submission returned; should it fail
+    (the kit's fault), the student keeps a ``grader_error`` row, the scores
+    and results.json, and the batch goes on.
+    """
     record = grade_one(submission, limits, runner)
-    return record, student_files(record, visibility)
+    try:
+        return record, student_files(record, visibility)
+    except Exception as error:  # noqa: BLE001 - keep the row, say why the pages are missing
+        record = {**record, "status": "grader_error",
+                  "message": f"{record['message']}; the feedback pages could not be drawn "
+                             f"({type(error).__name__}: {error})"}
+        return record, {"results.json": dumps(gradescope_results(record, visibility)).encode()}
 
 
 class Worker:
