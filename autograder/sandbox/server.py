@@ -73,7 +73,9 @@ def main() -> None:
     for line in control_in:
         message = json.loads(line)
         # Objects that survive are moved out of the collector's reach, so a
-        # forked probe's collections do not touch (and copy) the server's pages.
+        # forked probe's collections do not touch (and copy) the server's pages;
+        # the last request's garbage is collected first, so none is kept for good.
+        gc.collect()
         gc.freeze()
         outcome = run_request(base64.b64decode(message["submission"]), message["request"],
                               Limits(**message["limits"]), spawner=spawn_fork)
