@@ -67,8 +67,12 @@ def student_files(record: dict, visibility: str = "visible") -> dict[str, bytes]
     """
     from autograder.feedback.report import feedback_files
 
-    return {"results.json": dumps(gradescope_results(record, visibility)).encode(),
-            **feedback_files(record, visibility)}
+    return {**results_file(record, visibility), **feedback_files(record, visibility)}
+
+
+def results_file(record: dict, visibility: str = "visible") -> dict[str, bytes]:
+    """A student's results.json, by relative path."""
+    return {"results.json": dumps(gradescope_results(record, visibility)).encode()}
 
 
 def write_student(out: Path, record: dict, visibility: str = "visible",

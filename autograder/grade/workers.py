@@ -24,7 +24,7 @@ import sys
 from autograder.judge.engine import Runner
 from autograder.sandbox.limits import Limits
 
-from .outputs import dumps, gradescope_results, student_files
+from .outputs import results_file, student_files
 from .records import empty_result, grade_one, record_of
 from .submission import Submission
 
@@ -53,7 +53,7 @@ def grade(submission: Submission, limits: Limits, visibility: str, runner: Runne
         record = {**record, "status": "grader_error",
                   "message": f"{record['message']}; the feedback pages could not be drawn "
                              f"({type(error).__name__}: {error})"}
-        return record, {"results.json": dumps(gradescope_results(record, visibility)).encode()}
+        return record, results_file(record, visibility)
 
 
 class Worker:

@@ -19,6 +19,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from functools import cache
 
 from .limits import Limits, limits_to_dict
 from .runner import RunOutcome
@@ -27,19 +28,16 @@ from .spawn import CHILD_ENV
 from .workdir import PARENT_ENV, new_sandbox_parent
 
 GRACE_SECONDS = 30.0
-_shared: dict[str, str] = {}
-
-
+@cache
 def _matplotlib_config() -> str:
     """One matplotlib configuration folder for every server of this process.
 
     Matplotlib builds its font list in it on first import; sharing the
     folder builds it once instead of at every server start.
     """
-    if "dir" not in _shared:
-        _shared["dir"] = tempfile.mkdtemp(prefix="astar-mpl-")
-        atexit.register(shutil.rmtree, _shared["dir"], ignore_errors=True)
-    return _shared["dir"]
+    path = tempfile.mkdtemp(prefix="astar-mpl-")
+    atexit.register(shutil.rmtree, path, ignore_errors=True)
+    return path
 
 
 class ProbeServer:
@@ -66,7 +64,7 @@ class ProbeServer:
             self.process.stdin.write(json.dumps(message).encode() + b"\n")
             self.process.stdin.flush()
             outcome = self._read_outcome(time.monotonic() + limits.run_seconds + GRACE_SECONDS)
-        except (OSError, ValueError):
+        except (OSError, ValueError, KeyError, TypeError):  # not an outcome at all
             outcome = None
         if outcome is None:
             self.kill()  # a server that answered badly is not given another run
