@@ -36,7 +36,7 @@ def test_folder_of_student_folders_keeps_every_student(tmp_path):
     write(tmp_path / "ada" / "P1_astar.py")
     write(tmp_path / "bo" / "hw2" / "deep" / "P1_astar.py")
     (tmp_path / "cy").mkdir()
-    write(tmp_path / "di" / "astar.py")
+    write(tmp_path / "di" / "astar.py", "print('no class here')\n")
     write(tmp_path / "di" / "notes.txt", "hi")
     found = find(tmp_path)
     assert sorted(found) == ["ada", "bo", "cy", "di"]
@@ -45,6 +45,39 @@ def test_folder_of_student_folders_keeps_every_student(tmp_path):
     assert found["di"].path is None
     assert "no P1_astar.py" in found["di"].problem
     assert "astar.py" in found["di"].problem and "notes.txt" in found["di"].problem
+
+
+def test_a_case_variant_of_the_name_is_the_submission(tmp_path):
+    write(tmp_path / "ada" / "p1_ASTAR.PY")
+    ada = find(tmp_path)["ada"]
+    assert ada.path == tmp_path / "ada" / "p1_ASTAR.PY" and ada.note is None
+
+
+@pytest.mark.parametrize("name", ["P1_astar_final.py", "astar.py", "P1_astar.py.py"])
+def test_a_renamed_file_that_defines_astar_is_graded_with_a_note(tmp_path, name):
+    write(tmp_path / "ada" / name)
+    write(tmp_path / "ada" / "helpers.py", "def helper():\n    return 1\n")
+    ada = find(tmp_path)["ada"]
+    assert ada.path == tmp_path / "ada" / name
+    assert ada.note == (f"no P1_astar.py in the folder; graded {name}, which defines "
+                        "class AStar")
+
+
+def test_among_several_files_the_one_defining_astar_is_graded(tmp_path):
+    write(tmp_path / "ada" / "scratch.py", "x = 1\n")
+    write(tmp_path / "ada" / "hw" / "planner.py")
+    write(tmp_path / "ada" / "hw" / "old_astar.py")
+    ada = find(tmp_path)["ada"]
+    assert ada.path == tmp_path / "ada" / "hw" / "old_astar.py"
+    assert ada.note.endswith("(so do hw/planner.py)")
+
+
+def test_a_folder_whose_files_define_no_astar_has_no_submission(tmp_path):
+    write(tmp_path / "ada" / "P1_astar_final.py", "# class AStar is still to come\n")
+    ada = find(tmp_path)["ada"]
+    assert ada.path is None
+    assert ada.problem == ("no P1_astar.py in the folder ada/ (it holds: "
+                           "P1_astar_final.py)")
 
 
 def test_os_litter_does_not_count(tmp_path):

@@ -9,16 +9,21 @@ and the correct variants must get full marks with nothing named.
 from __future__ import annotations
 
 from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
 
 import pytest
 from corpus.materialize import source_of
 from corpus.variants import RUBRIC, VARIANTS
 
+from autograder.grade.records import record_of
+from autograder.grade.submission import Submission
 from autograder.judge.engine import grade_source
 from autograder.judge.misconceptions import CATALOGUE
 from autograder.judge.rubric import all_tests
+from autograder.judge.rubric_doc import bug_costs
 from autograder.sandbox.pool import ServerPool
 
+RUBRIC_PAGE = Path(__file__).resolve().parents[1] / "docs" / "rubric.md"
 BROKEN_STATUS = {
     "syntax_error": "syntax_error", "missing_module": "import_error",
     "no_astar_class": "missing_class", "no_solve": "missing_method", "sys_exit": "crashed",
@@ -95,3 +100,21 @@ def test_a_failed_test_says_what_was_expected(graded):
         for test in graded[name].tests:
             if test.score < test.max_score:
                 assert len(test.output) > 60, (name, test.name, test.output)
+
+
+def test_the_rubric_page_shows_what_a_fresh_grading_of_the_corpus_costs(graded):
+    # docs/rubric.md's cost table was generated from a grading of the corpus;
+    # it must be what grading it now gives, row for row.
+    records = [record_of(Submission(name, None, name), None, graded[name], 0.0)
+               for name in sorted(graded)]
+    assert bug_costs(records) in RUBRIC_PAGE.read_text()
+
+
+def test_a_search_that_is_not_astar_costs_more_than_a_slip_in_the_path(graded):
+    def lost(name):
+        return 100 - graded[name].total
+
+    slips = max(lost(n) for n in ("path_reversed", "start_missing"))
+    assert slips == 3
+    assert min(lost(n) for n in ("bfs_order", "dijkstra", "greedy",
+                                 "weighted_heuristic")) == 8 > slips

@@ -19,6 +19,8 @@ from .submission import FILENAME, IGNORED_DIRS, InputError, Submission, is_submi
 from .submission import safe_id as _safe_id
 
 SHOWN_FILES = 6  # how many of a student's files a "no P1_astar.py" message lists
+DEFINES_ASTAR = re.compile(rb"^class[ \t]+AStar\b", re.MULTILINE)
+MAX_SCANNED = 1024 * 1024  # larger files are not read for a class AStar
 
 
 @dataclass
@@ -74,13 +76,42 @@ def student_folder(folder: Path, student: str) -> Submission:
     candidates = sorted(_walk(folder, is_submission_name),
                         key=lambda p: (len(p.parts), p.name != FILENAME, str(p)))
     if not candidates:
-        return Submission(student, None, str(folder), _why_nothing(folder))
+        return _defining_astar(folder, student)
     chosen, others = candidates[0], candidates[1:]
     note = None
     if others:
         note = (f"graded {chosen.relative_to(folder)}; also found "
                 f"{', '.join(str(p.relative_to(folder)) for p in others)}")
     return Submission(student, chosen, str(chosen), note=note)
+
+
+def _defining_astar(folder: Path, student: str) -> Submission:
+    """A folder without P1_astar.py: the .py file that defines ``class AStar``, if any.
+
+    Students rename the file (``P1_astar_final.py``, ``astar.py``, a hidden
+    ``.py.py``); the code is what counts. Among several, a name that says
+    astar wins, then the shallowest. The file is only read, never run.
+    """
+    found = [p for p in _walk(folder, lambda name: name.lower().endswith(".py"))
+             if _defines_astar(p)]
+    if not found:
+        return Submission(student, None, str(folder), _why_nothing(folder))
+    found.sort(key=lambda p: ("astar" not in p.name.lower(), len(p.parts), str(p)))
+    chosen, others = found[0], found[1:]
+    note = (f"no {FILENAME} in the folder; graded {chosen.relative_to(folder)}, which "
+            "defines class AStar")
+    if others:
+        note += f" (so do {', '.join(str(p.relative_to(folder)) for p in others)})"
+    return Submission(student, chosen, str(chosen), note=note)
+
+
+def _defines_astar(path: Path) -> bool:
+    try:
+        if path.stat().st_size > MAX_SCANNED:
+            return False
+        return DEFINES_ASTAR.search(path.read_bytes()) is not None
+    except OSError:
+        return False
 
 
 def nbgrader_tree(submitted: Path, layout: Layout) -> list[Submission]:

@@ -87,9 +87,15 @@ def record_of(submission: Submission, source: bytes | None, result: SubmissionRe
         "total": round(result.total, 4),
         "max": result.max_total,
         "subtotals": {group: round(result.subtotal(group), 4) for group in GROUPS},
+        "notes": _sentences(submission.note) + list(result.notes),
         "tests": [_test_record(t) for t in result.tests],
         "seconds": round(seconds, 3),
     }
+
+
+def _sentences(note: str | None) -> list[str]:
+    """A discovery note as a sentence the student can read, or nothing."""
+    return [note[0].upper() + note[1:] + "."] if note else []
 
 
 def _test_record(test: TestResult) -> dict:

@@ -12,11 +12,13 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cache
 
+from autograder.probe.compose import GIVEN_ATTRIBUTES
 from autograder.sandbox.limits import Limits
 from autograder.sandbox.runner import RunOutcome, run_request
 from autograder.sandbox.workdir import resource_path
 
 from . import validate
+from .gates import CALL_GROUPS, constant_answer
 from .misconceptions import describe
 from .misconceptions import name as name_misconception
 from .rubric import GROUPS, Test, all_tests, cases_of
@@ -29,8 +31,8 @@ STUDENT_STUBS = {
     "solve": ("solve",), "integration": ("is_free", "distance", "get_neighbors", "solve"),
 }
 # Status of a whole submission, most serious first.
-STATUS_ORDER = ("syntax_error", "import_error", "missing_class", "crashed", "timeout",
-                "missing_method", "ok")
+STATUS_ORDER = ("grader_error", "syntax_error", "import_error", "missing_class", "crashed",
+                "timeout", "missing_method", "ok")
 
 
 @dataclass
@@ -59,6 +61,7 @@ class SubmissionResult:
     status: str
     message: str
     tests: list[TestResult]
+    notes: list[str] = field(default_factory=list)
 
     @property
     def total(self) -> float:
@@ -109,16 +112,48 @@ def grade_source(student: str, source: bytes, limits: Limits | None = None,
 
 def _assemble(student: str, tests, outcomes: dict[str, RunOutcome]) -> SubmissionResult:
     load_error = next((o.load_error for o in outcomes.values() if o.load_error), None)
-    results = [_judge(test, outcomes.get(test.stub), load_error) for test in tests]
+    gates = {group: constant_answer(group, outcome.observations.values())
+             for group, outcome in outcomes.items() if group in CALL_GROUPS}
+    results = [_judge(test, outcomes.get(test.stub), load_error, gates.get(test.stub))
+               for test in tests]
     status, message = _status(load_error, outcomes, results)
-    return SubmissionResult(student, status, message, results)
+    return SubmissionResult(student, status, message, results, constructor_notes(outcomes))
 
 
-def _judge(test: Test, outcome: RunOutcome | None, load_error: dict | None) -> TestResult:
+def constructor_notes(outcomes: dict[str, RunOutcome]) -> list[str]:
+    """What the student's constructor did that the student should know, as sentences."""
+    raised, changed = None, set()
+    for outcome in outcomes.values():
+        for observation in outcome.observations.values():
+            report = observation.get("constructor") if isinstance(observation, dict) else None
+            if not isinstance(report, dict):
+                continue
+            raised = raised or (report.get("raised") if isinstance(report.get("raised"), dict)
+                                else None)
+            if isinstance(report.get("changed"), list):
+                changed.update(n for n in report["changed"] if n in GIVEN_ATTRIBUTES)
+    notes = []
+    if raised:
+        line = raised.get("line")
+        where = f" at line {line} of P1_astar.py" if isinstance(line, int) else ""
+        notes.append(f"Your constructor raised {str(raised.get('type'))[:80]}: "
+                     f"{str(raised.get('message'))[:200]}{where}. The grader ran the "
+                     "handout's constructor before and after it, so the handout's attributes "
+                     "are set; attributes of your own assigned after that point are missing.")
+    if changed:
+        notes.append(f"Your constructor sets {', '.join(f'`{n}`' for n in sorted(changed))} "
+                     "differently from the handout's constructor; the grader keeps the "
+                     "handout's values of these, so code that relies on yours may behave "
+                     "differently here than on your machine.")
+    return notes
+
+
+def _judge(test: Test, outcome: RunOutcome | None, load_error: dict | None,
+           gate: Verdict | None = None) -> TestResult:
     if load_error:
         verdict = failed(f"Not graded: {load_error_message(load_error)}")
     else:
-        verdict = _verdict(test, outcome)
+        verdict = _gated(_verdict(test, outcome), gate)
     score = round(test.points * max(0.0, min(1.0, verdict.fraction)), 4)
     output = verdict.message
     if verdict.misconception:
@@ -142,10 +177,21 @@ def _verdict(test: Test, outcome: RunOutcome) -> Verdict:
         return failed(invalid, invalid_observation=True)
     try:
         return test.check(observations)
-    except Exception as error:  # noqa: BLE001 - a malformed observation fails the test
-        return failed(f"The observations of this test could not be judged "
-                      f"({type(error).__name__}); this counts as a failure.",
-                      judge_error=type(error).__name__)
+    except Exception as error:  # noqa: BLE001 - validated observations: the kit's own bug
+        return failed("The grader itself failed on this test (a fault in the grading kit, "
+                      "not in your code); it scores 0 until your instructor regrades it.",
+                      grader_error=f"{type(error).__name__}: {str(error)[:200]}")
+
+
+def _gated(verdict: Verdict, gate: Verdict | None) -> Verdict:
+    """The test's verdict, unless its stub failed a gate (see gates.py)."""
+    if gate is None or verdict.evidence.get("grader_error"):
+        return verdict
+    if verdict.fraction > 0:
+        return Verdict(0.0, gate.message, dict(gate.evidence))
+    # A constant shows no rule at all, so no misconception about a rule is named.
+    return Verdict(0.0, f"{verdict.message}\n\n{gate.message}", {**verdict.evidence,
+                                                                  **gate.evidence})
 
 
 def _endless_on_failure(case, failure: dict, outcome: RunOutcome) -> dict | None:
@@ -187,6 +233,12 @@ def load_error_message(load_error: dict) -> str:
 def _status(load_error, outcomes, results) -> tuple[str, str]:
     if load_error:
         return load_error.get("kind", "import_error"), load_error_message(load_error)
+    broken = [(r.name, r.evidence["grader_error"]) for r in results
+              if r.evidence.get("grader_error")]
+    if broken:
+        return "grader_error", ("graded, but the grader failed on "
+                                + "; ".join(f"{name} ({error})" for name, error in broken)
+                                + ": those tests scored 0 and need a regrade")
     seen = {"ok"}
     for outcome in outcomes.values():
         seen.update(f["kind"] for f in outcome.failures.values() if f["kind"] != "not_run")

@@ -84,6 +84,13 @@ _ALL = (
                   "Following parents gives the path backwards; it must run start to goal."),
     Misconception("start_missing", "Path misses the start state", "Ch. 3",
                   "The path includes x_init and x_goal."),
+    Misconception("goal_missing", "Path misses the goal state", "Ch. 3",
+                  "The path includes x_init and x_goal."),
+    Misconception("start_goal_special", "is_free answers True for x_init and x_goal "
+                  "unconditionally", "Ch. 1",
+                  "The start and the goal are states like any other: one inside an obstacle "
+                  "or outside the bounds is not free, and the planner must see that to "
+                  "report failure."),
     Misconception("unreachable_exception", "Exception instead of returning False",
                   "Ch. 6", "A* is complete: when the open set runs empty it reports failure "
                   "by returning False."),

@@ -23,8 +23,45 @@ def decode_path(raw) -> list[State] | str:
     return states
 
 
+# How a returned path can be written out wrong while the route in it is right.
+SLIPS = {
+    "reversed": "runs from x_goal to x_init: it is reversed (`reconstruct_path` already "
+                "returns it start-first)",
+    "start_missing": "leaves out x_init, the first state",
+    "goal_missing": "leaves out x_goal, the last state",
+    "ends_missing": "leaves out both x_init and x_goal",
+}
+
+
+def route_of(problem: Problem, path: list[State]) -> tuple[list[State], str | None]:
+    """The route a path describes, and the slip in how it was written out.
+
+    A path that is reversed, or lacks its first or last state (where the
+    missing end is a grid neighbour of the one given), still shows which
+    route the search found; its cost is judged on that route, and the slip
+    by ``solve.path_order`` alone.
+    """
+    start, goal = problem.start, problem.goal
+    if path and path[0] != start and path[0] == goal and path[-1] == start:
+        return path[::-1], "reversed"
+    if not path:
+        return ([start], "start_missing") if start == goal else (path, None)
+    head = [start] if path[0] != start and _adjacent(problem, start, path[0]) else []
+    tail = [goal] if path[-1] != goal and _adjacent(problem, path[-1], goal) else []
+    slip = {(True, False): "start_missing", (False, True): "goal_missing",
+            (True, True): "ends_missing"}.get((bool(head), bool(tail)))
+    return head + path + tail, slip
+
+
+def _adjacent(problem: Problem, a: State, b: State) -> bool:
+    return any(n == b for n, _ in problem.neighbors(a))
+
+
 def check_path(problem: Problem, raw, optimal: float | None) -> Verdict:
-    """Judge a path: right ends, grid neighbours, free, and optimal.
+    """Judge the route of a path: right ends, grid neighbours, free, and optimal.
+
+    A slip in how the path is written out (see :func:`route_of`) is noted in
+    the message and the evidence (``slip``), not failed here.
 
     Parameters
     ----------
@@ -38,20 +75,21 @@ def check_path(problem: Problem, raw, optimal: float | None) -> Verdict:
     path = decode_path(raw)
     if isinstance(path, str):
         return failed(f"solve() returned True but {path}.", path_problem="not_a_path")
+    path, slip = route_of(problem, path)
+    verdict = _check_route(problem, path, optimal)
+    if slip:
+        verdict.evidence["slip"] = slip
+        verdict.message += (f" The path was judged as the route it describes, though "
+                            f"the path {SLIPS[slip]}; `solve.path_order` judges that.")
+    return verdict
+
+
+def _check_route(problem: Problem, path: list[State], optimal: float | None) -> Verdict:
     show = problem.label
     start, goal = problem.start, problem.goal
     if not path:
         return failed("solve() returned True but `path` is empty.", path_problem="empty")
     if path[0] != start:
-        if path[0] == goal and path[-1] == start:
-            return failed(
-                f"The path runs from the goal {show(goal)} to the start {show(start)}: it is "
-                "reversed. `reconstruct_path` already returns it start-first.",
-                path_problem="reversed")
-        if any(n == path[0] for n, _ in problem.neighbors(start)):
-            return failed(
-                f"The path starts at {show(path[0])}, a neighbour of the start "
-                f"{show(start)}: the start state itself is missing.", path_problem="start_missing")
         return failed(f"The path starts at {show(path[0])}, not at x_init {show(start)}.",
                       path_problem="wrong_start")
     if path[-1] != goal:

@@ -13,10 +13,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from .rubric_doc import example_messages, render
+    from .rubric_doc import graded_records, render
 
     if args.examples and not args.examples.is_dir():
         print(f"astar-kit rubric: {args.examples} is not a folder", file=sys.stderr)
         return 2
-    sys.stdout.write(render(example_messages(args.examples) if args.examples else {}))
+    sys.stdout.write(render(graded_records(args.examples) if args.examples else []))
     return 0

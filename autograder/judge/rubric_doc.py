@@ -16,14 +16,18 @@ from .rubric import GROUPS, all_tests
 MAX_EXAMPLE = 700
 
 
-def example_messages(graded: Path) -> dict[str, tuple[str, str]]:
-    """Test name -> (student, output) of one failure found under ``graded``.
+def graded_records(graded: Path) -> list[dict]:
+    """The grading records of an ``astar-kit grade`` output folder, by student."""
+    return [json.loads(p.read_text()) for p in sorted(graded.glob("*/grading.json"))]
+
+
+def example_messages(records: list[dict]) -> dict[str, tuple[str, str]]:
+    """Test name -> (student, output) of one failure among ``records``.
 
     A failure from a real bug is preferred to one from an unwritten stub.
     """
     examples: dict[str, tuple[str, str]] = {}
-    for record_path in sorted(graded.glob("*/grading.json")):
-        record = json.loads(record_path.read_text())
+    for record in records:
         if record.get("status") != "ok":
             continue  # a load failure says nothing about one test
         for test in record["tests"]:
@@ -39,6 +43,35 @@ def _unwritten(output: str) -> bool:
     return "NotImplementedError" in output
 
 
+def mechanism() -> list[str]:
+    """How points are earned: the gates and the one-place rule, for people."""
+    return [
+        "## How a point is earned", "",
+        "- **A constant earns nothing.** If every call of `is_free`, `distance` or "
+        "`get_neighbors` over the rubric's cases returns the same value (of any type), every "
+        "test of that stub scores 0, though some of their answers happen to be that value "
+        "(`judge/gates.py`). A real attempt that is wrong somewhere (a Manhattan `distance` is "
+        "still symmetric) keeps the tests it passes.",
+        "- **Returning False counts beside a found path.** `solve.unreachable_goal` and "
+        "`solve.goal_blocked` also read two worlds where a path exists; they pass only if "
+        "solve() found a valid path on one of them.",
+        "- **One root cause, one place.** The path tests judge the route the path describes: "
+        "a reversed path, or one missing x_init or x_goal, still has its cost, and only "
+        "`solve.path_order` judges how it is written out. `solve.heuristic_admissible` reads "
+        "the labels even of a run that was stopped, so a loop that never ends says nothing "
+        "against a heuristic. `is_free.own_start_goal` judges only that the planner's own "
+        "ends are answered like states of the same kind.",
+        "- **The contract is judged in the stub that breaks it.** `get_neighbors` must "
+        "return a list of tuples (`get_neighbors.returns_tuples`); when solve() then fails "
+        "in integration, the message names get_neighbors. `distance` must return a number. "
+        "`is_free` and `solve` are judged by the truth of what they return, with a note.",
+        "- **A kit bug is never the student's failure.** A check that raises gives the "
+        "submission the status `grader_error`, keeps every other verdict, and puts the "
+        "student on the summary's attention list with the exception.",
+        "",
+    ]
+
+
 def table() -> str:
     """The rubric as a markdown table, grouped by stub."""
     lines = []
@@ -52,8 +85,37 @@ def table() -> str:
     return "\n".join(lines)
 
 
-def render(examples: dict[str, tuple[str, str]]) -> str:
-    """The whole page."""
+def bug_costs(records: list[dict]) -> str:
+    """What each graded bug costs: a markdown table, dearest first.
+
+    Every record graded normally that lost points is a row: the points it
+    lost, the tests it failed and the misconceptions named. Made from real
+    gradings (of the sample corpus, for docs/rubric.md), never typed.
+    """
+    rows = []
+    for record in records:
+        lost = round(record["max"] - record["total"], 4)
+        if record.get("status") != "ok" or lost <= 0:
+            continue
+        failed = [t["name"] for t in record["tests"] if t["score"] < t["max_score"]]
+        named = sorted({t["misconception"]["title"] for t in record["tests"]
+                        if t.get("misconception")})
+        if len(failed) == len(record["tests"]):
+            failed = [f"all {len(failed)} tests"]
+        rows.append((-lost, record["student"], failed, named))
+    lines = ["| sample | points lost | tests failed | misconception named |", "|---|---|---|---|"]
+    lines += [f"| `{student}` | {-minus:g} | {', '.join(_code(t) for t in failed)} | "
+              f"{'; '.join(named) or '-'} |" for minus, student, failed, named in sorted(rows)]
+    return "\n".join(lines) + "\n"
+
+
+def _code(test: str) -> str:
+    return test if test.startswith("all ") else f"`{test}`"
+
+
+def render(records: list[dict]) -> str:
+    """The whole page, with examples and costs taken from ``records``."""
+    examples = example_messages(records)
     total = sum(t.points for t in all_tests())
     parts = [
         "# Grading rubric", "",
@@ -64,7 +126,13 @@ def render(examples: dict[str, tuple[str, str]]) -> str:
         "`after_published`.", "",
         "This page is generated: `astar-kit rubric --examples DIR > docs/rubric.md`, where "
         "DIR is the output of `astar-kit grade` on the sample-submission corpus.", "",
-        table(), "## The message on failure", "",
+        table(), *mechanism(), "## What each common bug costs", "",
+        "Each sample submission of the kit's corpus (`tests/corpus/`) has one bug, or a "
+        "few constant stubs; this is what the grader takes for it. A search that is not A* "
+        "(breadth-first, Dijkstra, greedy, weighted) costs more than a slip in how the path "
+        "is written out. Generated from a grading of the corpus, and checked against a "
+        "fresh one by the kit's tests.", "", bug_costs(records), "## The message on failure",
+        "",
         "One real message per test, from a sample submission with the bug it targets.", ""]
     for test in all_tests():
         if test.name in examples:

@@ -18,6 +18,16 @@ FREE_CHECKS = RectWorld(
     start=(1, 1), goal=(9, 7),
 )
 
+# is_free asked about the planner's own start and goal where they are not free:
+# the same box, with x_init in an obstacle and x_goal beyond a bound, and the
+# other way round.
+OWN_ENDS = (
+    RectWorld("own_ends_a", width=10, height=8, obstacles=FREE_CHECKS.obstacles,
+              start=(4, 4), goal=(12, 4)),
+    RectWorld("own_ends_b", width=10, height=8, obstacles=FREE_CHECKS.obstacles,
+              start=(-1, 2), goal=(7.5, 3.5), resolution=0.5),
+)
+
 # get_neighbors at resolution 1: one obstacle block, corners and edges.
 NEIGHBOR_CHECKS = RectWorld(
     "neighbor_checks", width=6, height=6,

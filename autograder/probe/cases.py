@@ -13,7 +13,7 @@ Two kinds of case:
 
 from __future__ import annotations
 
-from . import encode, geometry
+from . import compose, encode, geometry
 from .record import ExpansionLimit, Recorder, observed_get_neighbors, snapshot
 
 ENCODERS = {"is_free": encode.truth, "distance": encode.number, "get_neighbors": encode.states}
@@ -38,8 +38,16 @@ def run_case(case: dict, build_class, occupancy_class) -> dict:
 def _construct(cls, occupancy_class, world: dict):
     occupancy = occupancy_class(world["width"], world["height"],
                                 [tuple(map(tuple, ob)) for ob in world["obstacles"]])
+    compose.constructor_report.clear()
     return cls(tuple(world["lo"]), tuple(world["hi"]), tuple(world["start"]),
                tuple(world["goal"]), occupancy, world["resolution"])
+
+
+def _with_constructor(observation: dict) -> dict:
+    """The observation, with what the student's constructor did when it says anything."""
+    if compose.constructor_report:
+        observation["constructor"] = dict(compose.constructor_report)
+    return observation
 
 
 def _run_call(case, build_class, occupancy_class) -> dict:
@@ -52,10 +60,13 @@ def _run_call(case, build_class, occupancy_class) -> dict:
     results = []
     for args in case["calls"]:
         try:
-            results.append({"value": encoder(method(*[tuple(a) for a in args]))})
+            value = method(*[tuple(a) for a in args])
+            result = {"kind": encode.kind_of(value)} if case["method"] == "get_neighbors" else {}
+            result["value"] = encoder(value)
+            results.append(result)
         except Exception as error:  # noqa: BLE001
             results.append({"raised": encode.exception(error)})
-    return {"results": results}
+    return _with_constructor({"results": results})
 
 
 def _run_solve(case, build_class, occupancy_class) -> dict:
@@ -85,8 +96,9 @@ def _run_solve(case, build_class, occupancy_class) -> dict:
         path=None if path is None else encode.states(path),
         expansions=recorder.expansions,
         truncated=recorder.truncated,
+        neighbors_returned=recorder.off_contract,
         final=snapshot(astar),
     )
     if recorder.full:
         observation["snapshots"] = recorder.snapshots
-    return observation
+    return _with_constructor(observation)

@@ -16,6 +16,8 @@ import types
 
 import numpy as np
 
+from . import encode
+
 STUBS = ("is_free", "distance", "get_neighbors", "solve")
 GIVEN_METHODS = (
     "snap_to_grid",
@@ -23,6 +25,14 @@ GIVEN_METHODS = (
     "reconstruct_path",
     "plot_path",
     "plot_tree",
+)
+
+
+# The attributes the handout's constructor defines: the kit's values win.
+GIVEN_ATTRIBUTES = (
+    "statespace_lo", "statespace_hi", "occupancy", "resolution", "x_offset", "x_init",
+    "x_goal", "closed_set", "open_set", "est_cost_through", "cost_to_arrive", "came_from",
+    "path",
 )
 
 
@@ -94,19 +104,58 @@ def graded_class(
 
 
 def _initialiser(student_init, given_init):
-    """Run the student's constructor for its extra attributes, then the kit's.
+    """Run the kit's constructor, the student's for its extras, then the kit's again.
 
-    The student's constructor may come from a year whose given code breaks at
-    fine resolutions; whatever it raises is ignored, because the kit's
-    constructor then sets every attribute the handout defines.
+    The kit's constructor goes first so that a student's constructor written
+    for another year's given code (HW2's has no ``x_offset``, which the
+    kit's ``snap_to_grid`` reads) finds every attribute it may use, and its
+    extra attributes survive. It goes last so that the handout's attributes
+    keep the kit's values. What the student's constructor raised, and which
+    given attributes it set differently, are kept in ``constructor_report``.
     """
 
     def __init__(self, *args, **kwargs):
-        if student_init is not None and student_init is not given_init:
-            try:
-                student_init(self, *args, **kwargs)
-            except Exception:  # noqa: BLE001 - the kit's constructor decides
-                pass
         given_init(self, *args, **kwargs)
+        if student_init is None or student_init is given_init:
+            return
+        report = {}
+        try:
+            student_init(self, *args, **kwargs)
+        except Exception as error:  # noqa: BLE001 - reported; the kit's constructor decides
+            report["raised"] = {**encode.exception(error),
+                                "line": _student_line(error, student_init)}
+        theirs = {name: vars(self)[name] for name in GIVEN_ATTRIBUTES if name in vars(self)}
+        given_init(self, *args, **kwargs)
+        changed = [name for name, value in theirs.items()
+                   if not _same(value, getattr(self, name, None))]
+        if changed:
+            report["changed"] = changed
+        constructor_report.clear()
+        constructor_report.update(report)
 
     return __init__
+
+
+# What the student's constructor did in the last construction (see _initialiser).
+constructor_report: dict = {}
+
+
+def _student_line(error: BaseException, function) -> int | None:
+    """The line of the student's file where ``error`` was raised, if it was there."""
+    filename, line = function.__code__.co_filename, None
+    tb = error.__traceback__
+    while tb is not None:
+        if tb.tb_frame.f_code.co_filename == filename:
+            line = tb.tb_lineno
+        tb = tb.tb_next
+    return line
+
+
+def _same(mine, kits) -> bool:
+    """True if the student's value of a given attribute equals the kit's."""
+    if mine is kits:
+        return True
+    try:
+        return bool(mine == kits)
+    except Exception:  # noqa: BLE001 - numpy arrays compare element-wise
+        return encode.state(mine) == encode.state(kits)

@@ -14,9 +14,11 @@ MAX_ITEMS = 200_000
 
 
 def number(value) -> float | bool | dict:
-    """Return ``value`` as a plain float (bools stay bools)."""
+    """Return ``value`` as a plain float (bools stay bools, text is not a number)."""
     if isinstance(value, bool):
         return value
+    if isinstance(value, (str, bytes)):
+        return unencodable(value)
     try:
         result = float(value)
     except Exception as error:  # noqa: BLE001 - any failure is an observation
@@ -55,6 +57,20 @@ def states(values) -> list | dict:
     if len(items) > MAX_ITEMS:
         return {"unencodable": f"{len(items)} items", "why": "too many items"}
     return [state(item) for item in items]
+
+
+def is_state_list(value) -> bool:
+    """True for what the handout's get_neighbors returns: a list of tuples."""
+    return isinstance(value, list) and all(isinstance(item, tuple) for item in value)
+
+
+def kind_of(value) -> str:
+    """What a returned collection is made of, e.g. ``list of ndarray``."""
+    container = type(value).__name__
+    if not isinstance(value, (list, tuple)):
+        return container
+    items = sorted({type(item).__name__ for item in value[:MAX_ITEMS]})
+    return f"{container} of {' and '.join(items)}" if items else f"empty {container}"
 
 
 def label_map(mapping, value_encoder=number) -> list | dict:

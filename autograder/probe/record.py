@@ -26,6 +26,12 @@ class Recorder:
         self.expansions: list[dict] = []
         self.snapshots: list[dict] = []
         self.truncated = False
+        self.off_contract: str | None = None  # the first get_neighbors answer not a list of tuples
+
+    def on_neighbors(self, neighbors) -> None:
+        """Note the first answer of get_neighbors that breaks its contract."""
+        if self.active and self.off_contract is None and not encode.is_state_list(neighbors):
+            self.off_contract = encode.kind_of(neighbors)
 
     def on_expand(self, astar, x) -> None:
         """Record one expansion of state ``x``."""
@@ -48,7 +54,9 @@ def observed_get_neighbors(function, recorder: Recorder):
 
     def get_neighbors(self, x):
         recorder.on_expand(self, x)
-        return function(self, x)
+        neighbors = function(self, x)
+        recorder.on_neighbors(neighbors)
+        return neighbors
 
     return get_neighbors
 

@@ -26,31 +26,34 @@ REFERENCE = Path(__file__).resolve().parents[2] / "solutions" / "P1_astar.py"
 # Rubric test name -> points.
 RUBRIC: dict[str, int] = {
     "is_free.inside": 2,
-    "is_free.bounds_inclusive": 3,
-    "is_free.outside_bounds": 4,
+    "is_free.bounds_inclusive": 2,
+    "is_free.outside_bounds": 3,
     "is_free.obstacle_interior": 3,
     "is_free.margin_band": 2,
     "is_free.next_to_obstacle": 1,
+    "is_free.own_start_goal": 2,
     "distance.fixed_pairs": 4,
     "distance.symmetric": 3,
     "distance.zero_for_equal": 3,
     "get_neighbors.open_space": 5,
     "get_neighbors.obstacles_excluded": 4,
     "get_neighbors.bounds_excluded": 4,
-    "get_neighbors.snapped_fine_grid": 4,
-    "get_neighbors.no_self_no_duplicates": 3,
-    "solve.trace_dijkstra_5node": 6,
-    "solve.trace_astar_4x4": 6,
-    "solve.replay_8connected": 5,
+    "get_neighbors.snapped_fine_grid": 3,
+    "get_neighbors.no_self_no_duplicates": 2,
+    "get_neighbors.returns_tuples": 2,
+    "solve.trace_dijkstra_5node": 5,
+    "solve.trace_astar_4x4": 5,
+    "solve.replay_8connected": 8,
     "solve.heuristic_admissible": 4,
     "solve.optimal_res_1": 2,
     "solve.optimal_res_0.5": 2,
     "solve.optimal_res_0.25": 2,
     "solve.optimal_res_0.1": 2,
-    "solve.unreachable_goal": 5,
-    "solve.goal_blocked": 3,
-    "solve.start_is_goal": 3,
-    "solve.efficiency": 5,
+    "solve.path_order": 3,
+    "solve.unreachable_goal": 4,
+    "solve.goal_blocked": 2,
+    "solve.start_is_goal": 2,
+    "solve.efficiency": 4,
     "integration.hw2_simple": 5,
     "integration.cluttered": 5,
 }
@@ -406,7 +409,8 @@ VARIANTS: dict[str, Variant] = {
         kind="bug",
         misconception=None,
         patches=(_replace_body("distance", "        return 1.0\n"),),
-        fails=fails("distance.fixed_pairs", "distance.zero_for_equal") | INTEGRATION,
+        # A constant: none of distance's tests counts (symmetric included).
+        fails=tests_of("distance") | INTEGRATION,
     ),
     # ------------------------------------------------------------ get_neighbors
     # Only the 4 cardinal moves: open_space wants all 8. obstacles_excluded,
@@ -616,17 +620,16 @@ VARIANTS: dict[str, Variant] = {
     # 5-node run re-expands S before G, then hangs; the 4x4 and every map
     # hang in reconstruct_path; unreachable goals never end (the open set
     # never empties). Every solve test fails except start_is_goal (x_init is
-    # popped first and returned at once). heuristic_admissible: labels are
-    # g + Euclidean, but the run never ends -> predicted fail (unsure: a
-    # probe might judge the labels seen before the timeout).
+    # popped first and returned at once) and heuristic_admissible: the labels
+    # are g + Euclidean, and they are judged where the run was stopped.
     "no_closed_set": Variant(
         description=("solve never uses the closed set, so expanded states are re-opened by "
                      "their neighbours."),
         kind="bug",
         misconception="no_closed_set",
         patches=(("            self.closed_set.add(x_current)\n", ""), (_CLOSED_SKIP, "")),
-        fails=tests_of("solve") - fails("solve.start_is_goal") | INTEGRATION,
-        unsure=fails("solve.heuristic_admissible"),
+        fails=tests_of("solve") - fails("solve.start_is_goal", "solve.heuristic_admissible")
+        | INTEGRATION,
     ),
     # No comparison: every relaxation overwrites g, f and parent.
     # 5-node and 4x4: every relaxation of an open state there is an
@@ -721,12 +724,9 @@ VARIANTS: dict[str, Variant] = {
         unsure=fails("solve.trace_astar_4x4", "solve.replay_8connected", "integration.cluttered")
         | OPTIMAL,
     ),
-    # self.path runs goal -> start. Every path-order check fails: both lesson
-    # traces (path S-A-B-C-G; the 4x4 L-path), optimal_res_* (must start at
-    # x_init) and integration. start_is_goal: [x_init] reversed is [x_init].
-    # Labels and expansions are the reference's: heuristic_admissible,
-    # efficiency, unreachable, goal_blocked pass. Unsure: replay_8connected
-    # fails only if it checks the path too (predicted: it does).
+    # self.path runs goal -> start. The route in it is the optimal one, and
+    # every test judges the route's cost (the traces, optimal_res_*,
+    # integration); only solve.path_order judges how it is written out.
     # solve() claims success without searching: path [x_init], True. Right
     # only when the start is the goal; every other solve test (efficiency
     # included, which counts only a search that reached the goal) and both
@@ -746,21 +746,17 @@ VARIANTS: dict[str, Variant] = {
         misconception="path_reversed",
         patches=(("                self.path = self.reconstruct_path()\n",
                   "                self.path = list(reversed(self.reconstruct_path()))\n"),),
-        fails=fails("solve.trace_dijkstra_5node", "solve.trace_astar_4x4",
-                    "solve.replay_8connected") | OPTIMAL | INTEGRATION,
-        unsure=fails("solve.replay_8connected"),
+        fails=fails("solve.path_order"),
     ),
-    # Drops x_init: as path_reversed, plus start_is_goal (path [] rather than
-    # [x_init]).
+    # Drops x_init: as path_reversed, one slip in how the path is written out.
+    # start_is_goal gets [] for [x_init]: the same slip, judged by path_order.
     "start_missing": Variant(
         description="solve stores the path without its first state, x_init.",
         kind="bug",
         misconception="start_missing",
         patches=(("                self.path = self.reconstruct_path()\n",
                   "                self.path = self.reconstruct_path()[1:]\n"),),
-        fails=fails("solve.trace_dijkstra_5node", "solve.trace_astar_4x4",
-                    "solve.replay_8connected", "solve.start_is_goal") | OPTIMAL | INTEGRATION,
-        unsure=fails("solve.replay_8connected"),
+        fails=fails("solve.path_order"),
     ),
     # while True: when the open set runs dry, find_best_est_cost_through
     # calls min() on an empty set -> ValueError (checked). Only the tests with
@@ -922,6 +918,146 @@ VARIANTS: dict[str, Variant] = {
         fails=ALL,
     ),
     # The untouched release: every stub raises NotImplementedError.
+    # ------------------------------------------------- constants (no free points)
+    # A stub that returns one value whatever it is asked earns none of its
+    # stub's points, though some of its tests' answers happen to be that
+    # value (gates.py); the other stubs are the kit's, so only integration
+    # fails beside them.
+    "constant_is_free_false": Variant(
+        description="is_free always returns False.",
+        kind="bug",
+        misconception=None,
+        patches=(_replace_body("is_free", "        return False\n"),),
+        fails=tests_of("is_free") | INTEGRATION,
+    ),
+    "constant_is_free_true": Variant(
+        description="is_free always returns True.",
+        kind="bug",
+        misconception=None,
+        patches=(_replace_body("is_free", "        return True\n"),),
+        fails=tests_of("is_free") | INTEGRATION,
+    ),
+    "constant_distance_zero": Variant(
+        description="distance always returns 0.0.",
+        kind="bug",
+        misconception=None,
+        patches=(_replace_body("distance", "        return 0.0\n"),),
+        fails=tests_of("distance") | INTEGRATION,
+    ),
+    "constant_neighbors_empty": Variant(
+        description="get_neighbors always returns [].",
+        kind="bug",
+        misconception=None,
+        patches=(_replace_body("get_neighbors", "        return []\n"),),
+        fails=tests_of("get_neighbors") | INTEGRATION,
+    ),
+    # Returning False is right where no path exists, and counts only beside a
+    # solve that finds paths where they exist.
+    "constant_solve_false": Variant(
+        description="solve always returns False.",
+        kind="bug",
+        misconception=None,
+        patches=(_replace_body("solve", "        return False\n"),),
+        fails=tests_of("solve") | INTEGRATION,
+    ),
+    "all_constants": Variant(
+        description="Every stub is one constant line: True, 0.0, [], False.",
+        kind="bug",
+        misconception=None,
+        patches=(_replace_body("is_free", "        return True\n"),
+                 _replace_body("distance", "        return 0.0\n"),
+                 _replace_body("get_neighbors", "        return []\n"),
+                 _replace_body("solve", "        return False\n")),
+        fails=ALL,
+    ),
+    # is_free answers True for the planner's own ends whatever they are: only
+    # own_start_goal asks about ends that are not free. Integration: the ends
+    # of both worlds are free.
+    "start_goal_special": Variant(
+        description="is_free returns True for x_init and x_goal before any other check.",
+        kind="bug",
+        misconception="start_goal_special",
+        patches=((REGION["is_free"], "        if x == self.x_init or x == self.x_goal:\n"
+                                     "            return True\n" + REGION["is_free"]),),
+        fails=fails("is_free.own_start_goal"),
+    ),
+    # ------------------------------------------- the handout's contract, per stub
+    # get_neighbors answers with the right states in the wrong type: its own
+    # tests read the states (all pass) but returns_tuples does not; solve()
+    # keeps states in sets, so arrays and lists fail both integration runs
+    # (unhashable), with get_neighbors named as the cause.
+    "neighbors_numpy_arrays": Variant(
+        description="get_neighbors returns a list of numpy arrays instead of tuples.",
+        kind="bug",
+        misconception=None,
+        patches=(("                    neighbors.append(candidate)\n",
+                  "                    neighbors.append(np.array(candidate))\n"),),
+        fails=fails("get_neighbors.returns_tuples") | INTEGRATION,
+    ),
+    "neighbors_lists": Variant(
+        description="get_neighbors returns a list of [x, y] lists instead of tuples.",
+        kind="bug",
+        misconception=None,
+        patches=(("                    neighbors.append(candidate)\n",
+                  "                    neighbors.append(list(candidate))\n"),),
+        fails=fails("get_neighbors.returns_tuples") | INTEGRATION,
+    ),
+    # A generator of tuples works in a for loop, so integration passes; the
+    # handout asks for a list.
+    "neighbors_generator": Variant(
+        description="get_neighbors yields its neighbours (a generator) instead of a list.",
+        kind="bug",
+        misconception=None,
+        patches=(("        neighbors = []\n        for dx in (-1, 0, 1):",
+                  "        for dx in (-1, 0, 1):"),
+                 ("                    neighbors.append(candidate)\n        return neighbors\n",
+                  "                    yield candidate\n")),
+        fails=fails("get_neighbors.returns_tuples"),
+    ),
+    # ------------------------------------------------ the student's constructor
+    # HW2's own constructor (no x_offset, which the kit's snap_to_grid reads)
+    # plus an attribute of the student's, used by get_neighbors: the kit's
+    # constructor runs first, so the student's finds x_offset and its
+    # attribute survives.
+    "hw2_skeleton_own_attribute": Variant(
+        description=("HW2's skeleton with an extra attribute set in __init__ "
+                     "(self.directions) that get_neighbors uses."),
+        kind="correct",
+        misconception=None,
+        source="hw2_skeleton_own_attribute.py",
+        fails=frozenset(),
+    ),
+    # The constructor raises after it has set everything: nothing is lost,
+    # and the student is told.
+    "constructor_raises_late": Variant(
+        description="__init__ raises at its end, after setting every attribute.",
+        kind="correct",
+        misconception=None,
+        patches=(("self.path = None  # the final path as a list of states\n",
+                  "self.path = None  # the final path as a list of states\n"
+                  "        raise RuntimeError(\"debugging: constructor reached its end\")\n"),),
+        fails=frozenset(),
+    ),
+    # The constructor raises, on grids other than resolution 1, before it sets
+    # the attribute its get_neighbors needs: the fine-grid test and the 0.25
+    # integration world fail, and the note says why.
+    "constructor_raises_early": Variant(
+        description=("__init__ raises before setting self.moves, which get_neighbors "
+                     "uses."),
+        kind="bug",
+        misconception=None,
+        patches=(("self.path = None  # the final path as a list of states\n",
+                  "self.path = None  # the final path as a list of states\n"
+                  "        assert self.resolution == 1, \"only unit grids so far\"\n"
+                  "        self.moves = [(dx, dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1)\n"
+                  "                      if (dx, dy) != (0, 0)]\n"),
+                 ("        for dx in (-1, 0, 1):\n            for dy in (-1, 0, 1):\n"
+                  "                if dx == 0 and dy == 0:\n                    continue\n"
+                  "                step",
+                  "        for dx, dy in self.moves:\n            if True:\n"
+                  "                step")),
+        fails=fails("get_neighbors.snapped_fine_grid", "integration.cluttered"),
+    ),
     "skeleton": Variant(
         description="The untouched skeleton: every stub raises NotImplementedError.",
         kind="broken",

@@ -98,14 +98,20 @@ def from_replay(problem: Problem, observation: dict, run: Replay) -> dict | None
     return None
 
 
-PATH_MISCONCEPTIONS = {"reversed": "path_reversed", "start_missing": "start_missing"}
+SLIP_MISCONCEPTIONS = {"reversed": "path_reversed", "start_missing": "start_missing",
+                       "goal_missing": "goal_missing"}
+
+
+def from_slip(slip: str) -> dict | None:
+    """The misconception of a slip in how the path was written out, if it has one."""
+    if slip in SLIP_MISCONCEPTIONS:
+        return name(SLIP_MISCONCEPTIONS[slip], "See the path above.")
+    return None
 
 
 def from_path(evidence: dict) -> dict | None:
     """A misconception shown by the shape of the returned path."""
     problem = evidence.get("path_problem")
-    if problem in PATH_MISCONCEPTIONS:
-        return name(PATH_MISCONCEPTIONS[problem], "See the path above.")
     if problem == "off_grid" and evidence.get("state"):
         return name("float_drift", f"the path visits {fmt_state(evidence['state'])}, which is "
                     "not exactly on the grid.") if evidence.get("near_grid") else None

@@ -11,7 +11,7 @@ from ..misconceptions import name as name_misconception
 from ..problems import rect_spec
 from ..rubric import Case, Test
 from ..verdict import failed, passed
-from ..worlds import FREE_CHECKS
+from ..worlds import FREE_CHECKS, OWN_ENDS
 from .common import fmt_state, fmt_value, listing, not_run, raised_message
 
 GROUP = "is_free"
@@ -61,19 +61,64 @@ def _points_test(name: str, points: float, states: tuple, expected: bool, summar
     return Test(f"is_free.{name}", GROUP, points, (case,), check, summary)
 
 
+# Each end of the planner is asked beside a twin: a state that is not free for
+# the same reason (the same obstacle, the same side of the bounds). Judged is
+# only that the ends get their twins' answers, so a rule missing elsewhere (the
+# bounds, say) costs its own test, not this one.
+OWN_END_TWINS = {"own_ends_a": ((4.5, 3.5), (12, 5)), "own_ends_b": ((-1, 3), (7.5, 4.5))}
+
+
+def _own_ends_case(world) -> Case:
+    calls = (world.start, world.goal, *OWN_END_TWINS[world.name])
+    return Case(f"is_free.{world.name}.case", GROUP, {
+        "kind": "call", "method": "is_free", "world": rect_spec(world),
+        "calls": [[list(s)] for s in calls]})
+
+
+def _check_own_ends(observations):
+    wrong, special = [], 0
+    for observation, world in zip(observations, OWN_ENDS, strict=True):
+        blocked = not_run(observation, "is_free")
+        if blocked:
+            return blocked
+        results = observation["results"]
+        for label, state, twin, mine, theirs in (
+                ("x_init", world.start, OWN_END_TWINS[world.name][0], results[0], results[2]),
+                ("x_goal", world.goal, OWN_END_TWINS[world.name][1], results[1], results[3])):
+            if "raised" in mine:
+                wrong.append(raised_message("is_free", [state], mine["raised"]))
+            elif mine.get("value") != theirs.get("value"):
+                special += mine.get("value") is True and theirs.get("value") is False
+                wrong.append(f"with {label} = {fmt_state(state)}, `is_free({fmt_state(state)})` "
+                             f"returned {fmt_value(mine.get('value'))}, but "
+                             f"`is_free({fmt_state(twin)})`, a state like it (neither is "
+                             f"free), returned {fmt_value(theirs.get('value'))}")
+    if not wrong:
+        return passed("The planner's own x_init and x_goal are judged like any other state.")
+    verdict = failed("is_free must judge the planner's own start and goal like any other "
+                     "state: one inside an obstacle or outside the bounds is not free, and "
+                     f"solve() relies on that to report failure.\n\n{listing(wrong)}",
+                     wrong=len(wrong))
+    if special == len(wrong) == 2 * len(OWN_ENDS):
+        verdict.naming(name_misconception("start_goal_special", "is_free returned True for "
+                                          "x_init and x_goal in both worlds and False for "
+                                          "states like them."))
+    return verdict
+
+
 TESTS = (
     _points_test(
         "inside", 2, ((1, 1), (6, 2), (9.5, 7.5), (2.5, 6.0), (6.0, 7.0), (8.6, 0.5)), True,
         "Free states well inside the bounds and away from obstacles are free.",
         "These states are inside the state space and outside every obstacle."),
     _points_test(
-        "bounds_inclusive", 3,
+        "bounds_inclusive", 2,
         ((0, 0), (10, 0), (0, 8), (10, 8), (0, 4), (10, 4), (5, 0), (5, 8)), True,
         "States exactly on the boundary of the state space are free.",
         "The bounds are inclusive: `statespace_lo <= x <= statespace_hi` on each axis "
         "(Ch. 1: the free space includes its boundary here).", "exclusive_bounds"),
     _points_test(
-        "outside_bounds", 4,
+        "outside_bounds", 3,
         ((-0.01, 4), (10.01, 4), (5, -0.01), (5, 8.01), (-3, -3), (20, 4), (5, 100),
          (10.01, 8.01)), False,
         "States outside the state space are not free.",
@@ -95,4 +140,7 @@ TESTS = (
         ((2.85, 4), (5.15, 4), (4, 2.9), (4, 5.1), (6.85, 3), (8.15, 3)), True,
         "Free states just outside an obstacle's margin are free.",
         "The margin is 1% of the world's size, no more: these states are clear of it."),
+    Test("is_free.own_start_goal", GROUP, 2, tuple(_own_ends_case(w) for w in OWN_ENDS),
+         _check_own_ends, "x_init and x_goal are judged like any other state: not free inside "
+                          "an obstacle or outside the bounds."),
 )

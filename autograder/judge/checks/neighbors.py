@@ -184,10 +184,32 @@ def _itself(world, calls) -> dict | None:
     return None
 
 
+def _check_tuples(observations):
+    """Every answer is a list of tuples, as the handout's docstring asks."""
+    observation = observations[0]
+    blocked = not_run(observation, "get_neighbors")
+    if blocked:
+        return blocked
+    answered = [r for r in observation["results"] if "kind" in r]
+    off = sorted({r["kind"] for r in answered if r["kind"] not in ("list of tuple",
+                                                                     "empty list")})
+    if not answered:
+        return failed("get_neighbors answered none of its calls, so what it returns could not "
+                      "be judged.")
+    if off:
+        return failed(f"get_neighbors returned a {off[0]}; the handout asks for a list of "
+                      "TUPLES. solve() keeps states in sets and dicts, which need tuples "
+                      "(a numpy array or a list cannot be a key): build each neighbour as "
+                      "`(x, y)`.", kinds=off)
+    return passed("Every answer is a list of tuples.")
+
+
 FINE_STATES = tuple(_grid_state(FINE_GRID, i, j) for i, j in ((7, 3), (13, 9), (21, 2), (4, 17)))
 
+OPEN_SPACE = ((1, 1), (4, 1), (1, 4))
+
 TESTS = (
-    _neighbor_test("open_space", 5, NEIGHBOR_CHECKS, ((1, 1), (4, 1), (1, 4)),
+    _neighbor_test("open_space", 5, NEIGHBOR_CHECKS, OPEN_SPACE,
                    "In open space a state has exactly its 8 neighbours.", _all_eight,
                    _four_connected),
     _neighbor_test("obstacles_excluded", 4, NEIGHBOR_CHECKS, ((2, 3), (5, 4), (2, 2)),
@@ -196,10 +218,13 @@ TESTS = (
     _neighbor_test("bounds_excluded", 4, NEIGHBOR_CHECKS, ((0, 0), (6, 6), (0, 3), (3, 6)),
                    "At the edges of the state space no neighbour lies outside it.", _in_bounds,
                    _unfree),
-    _neighbor_test("snapped_fine_grid", 4, FINE_GRID, FINE_STATES,
+    _neighbor_test("snapped_fine_grid", 3, FINE_GRID, FINE_STATES,
                    "At resolution 0.1 with the grid anchored at (0.33, 0.47), every neighbour "
                    "is exactly a grid state.", _snapped, _drift),
-    _neighbor_test("no_self_no_duplicates", 3, NEIGHBOR_CHECKS, ((1, 1), (2, 3), (0, 0)),
+    _neighbor_test("no_self_no_duplicates", 2, NEIGHBOR_CHECKS, ((1, 1), (2, 3), (0, 0)),
                    "A state is never its own neighbour and no neighbour is listed twice.",
                    _no_self_no_duplicates, _itself),
+    Test("get_neighbors.returns_tuples", GROUP, 2,
+         (_case("open_space", NEIGHBOR_CHECKS, OPEN_SPACE),), _check_tuples,
+         "get_neighbors returns a list of tuples, as the handout asks."),
 )

@@ -12,11 +12,11 @@ from functools import cache
 
 from .. import lesson, tables
 from ..misconceptions import name as name_misconception
-from ..paths import check_path, decode_path
+from ..paths import SLIPS, check_path, decode_path, route_of
 from ..problems import Problem, graph_problem, grid4_problem, rect_problem
 from ..replay import close, decode_labels, replay
 from ..rubric import Case, Test
-from ..verdict import failed, passed
+from ..verdict import Verdict, failed, passed
 from ..worlds import (
     EFFICIENCY,
     GOAL_IN_OBSTACLE,
@@ -26,8 +26,8 @@ from ..worlds import (
     START_IS_GOAL,
     WALLED_OFF,
 )
-from .common import fmt_state
-from .diagnose_solve import from_form, from_path, from_replay
+from .common import fmt_state, not_started
+from .diagnose_solve import from_form, from_path, from_replay, from_slip
 from .outcome import return_note, solve_blocked
 
 GROUP = "solve"
@@ -140,10 +140,13 @@ def _check_replay(observations):
 
 
 def _check_heuristic(observations):
+    # The labels are judged even when solve() raised or ran out of expansions: a
+    # search loop that never ends says nothing against its heuristic.
     observation = observations[0]
-    blocked = solve_blocked(observation)
-    if blocked:
-        return blocked
+    blocked = not_started(observation, "solve()")
+    if blocked or not isinstance(observation.get("final"), dict):
+        return blocked or solve_blocked(observation) or failed(
+            "The probe sent no labels of this run.")
     problem = problem_of(OPTIMAL[1.0])
     g = {s: v for s, v in decode_labels(observation["final"].get("g")).items()
          if isinstance(v, float)}
@@ -152,8 +155,9 @@ def _check_heuristic(observations):
     # The start's f comes from the given constructor, not from the student's loop.
     labelled = [s for s in g if s in f and s != problem.start]
     if len(labelled) < 2:
-        return failed("No g and f labels were found after solve(): keep `cost_to_arrive` and "
-                      "`est_cost_through` up to date, the grader reads them.")
+        return solve_blocked(observation) or failed(
+            "No g and f labels were found after solve(): keep `cost_to_arrive` and "
+            "`est_cost_through` up to date, the grader reads them.")
     h_star = cost_to_go(OPTIMAL[1.0])
     h = {s: f[s] - g[s] for s in labelled}
     for s in labelled:
@@ -202,7 +206,7 @@ def judge_optimal(observation: dict, world):
     problem = problem_of(world)
     blocked = solve_blocked(observation)
     if blocked:
-        return blocked
+        return _blame_neighbors(blocked, observation)
     if observation.get("returned") is not True:
         return failed(f"solve() returned {observation.get('returned')!r}, but a path from "
                       f"{problem.label(problem.start)} to {problem.label(problem.goal)} exists.",
@@ -214,6 +218,17 @@ def judge_optimal(observation: dict, world):
         final = observation.get("final", {})
         verdict.naming(from_path(verdict.evidence) or from_form(
             problem, decode_labels(final.get("g")), decode_labels(final.get("f"))))
+    return verdict
+
+
+def _blame_neighbors(verdict, observation: dict):
+    """Name get_neighbors when its answers broke the contract solve() relies on."""
+    kind = observation.get("neighbors_returned")
+    if isinstance(kind, str):
+        verdict.message += (f"\n\nThe cause is likely `get_neighbors`, not `solve`: during "
+                            f"the search it returned a {kind}, where the handout asks for a "
+                            "list of tuples (see `get_neighbors.returns_tuples`).")
+        verdict.evidence["neighbors_returned"] = kind
     return verdict
 
 
@@ -244,18 +259,67 @@ def _judge_no_path(observation: dict, what: str):
     return None
 
 
+# A solve that never finds a path says False everywhere: the failure cases count
+# only beside these worlds, where a path exists and must be found.
+WITNESSES = (OPTIMAL[1.0], OPTIMAL[0.5])
+
+
+def _witness_cases() -> tuple[Case, ...]:
+    return tuple(solve_case(f"optimal_res_{w.resolution:g}", w) for w in WITNESSES)
+
+
+def finds_paths(observations: list[dict]) -> Verdict | None:
+    """A failed verdict unless solve() found a valid path on some witness world."""
+    for observation, world in zip(observations, WITNESSES, strict=True):
+        raw = observation.get("path")
+        if (observation.get("returned") is True and isinstance(raw, list) and len(raw) > 1
+                and check_path(problem_of(world), raw, None).passed):
+            return None
+    return failed(f"Returning False counts only for a solve() that also finds paths: on the "
+                  f"{len(WITNESSES)} worlds of this test where a path exists, yours found "
+                  "none, so this test earns nothing yet.", finds_no_path=True)
+
+
 def _check_unreachable(observations):
     verdict = _judge_no_path(observations[0], "The goal is walled off")
-    return verdict or passed("Returned False with path None on a walled-off goal.")
+    return verdict or finds_paths(observations[1:]) or passed(
+        "Returned False with path None on a walled-off goal.")
 
 
 def _check_goal_blocked(observations):
     whats = ("The goal lies inside an obstacle", "The goal lies outside the bounds")
-    for observation, what in zip(observations, whats, strict=True):
+    for observation, what in zip(observations, whats, strict=False):
         verdict = _judge_no_path(observation, what)
         if verdict:
             return verdict
-    return passed("Returned False for a goal inside an obstacle and one outside the bounds.")
+    return finds_paths(observations[2:]) or passed(
+        "Returned False for a goal inside an obstacle and one outside the bounds.")
+
+
+def _check_path_order(observations):
+    judged = 0
+    for observation, world in zip(observations, WITNESSES, strict=True):
+        if solve_blocked(observation) or observation.get("returned") is not True:
+            continue
+        problem = problem_of(world)
+        path = decode_path(observation.get("path"))
+        if isinstance(path, str):
+            return failed(f"solve() returned True but {path}.")
+        route, slip = route_of(problem, path)
+        if slip:
+            return failed(f"On a world from {problem.label(problem.start)} to "
+                          f"{problem.label(problem.goal)} the path {SLIPS[slip]}. `path` must "
+                          "be the list of states from x_init to x_goal, both included.",
+                          slip=slip).naming(from_slip(slip))
+        if not route or route[0] != problem.start or route[-1] != problem.goal:
+            return failed(f"On a world from {problem.label(problem.start)} to "
+                          f"{problem.label(problem.goal)} the path does not run from x_init "
+                          "to x_goal.")
+        judged += 1
+    if not judged:
+        return failed(f"solve() returned no path on the {len(WITNESSES)} worlds this test "
+                      "reads, so the order of a path could not be judged.")
+    return passed(f"The path runs from x_init to x_goal on all {judged} worlds.")
 
 
 def _check_start_is_goal(observations):
@@ -263,9 +327,11 @@ def _check_start_is_goal(observations):
     blocked = solve_blocked(observation)
     if blocked:
         return blocked
-    start = problem_of(START_IS_GOAL).start
+    problem = problem_of(START_IS_GOAL)
+    start = problem.start
     path = decode_path(observation.get("path"))
-    if observation.get("returned") is not True or path != [start]:
+    route = path if isinstance(path, str) else route_of(problem, path)[0]
+    if observation.get("returned") is not True or route != [start]:
         return failed(f"With x_init == x_goal = {fmt_state(start)}, solve() must return True "
                       f"with path [{fmt_state(start)}]; it returned "
                       f"{observation.get('returned')!r} with path "
@@ -310,15 +376,15 @@ def _check_efficiency(observations):
 
 
 TESTS = (
-    _trace_test("trace_dijkstra_5node", 6, lesson.DIJKSTRA_WORLD, tables.dijkstra_lesson_rows,
+    _trace_test("trace_dijkstra_5node", 5, lesson.DIJKSTRA_WORLD, tables.dijkstra_lesson_rows,
                 lesson.DIJKSTRA_COST, show_h=False,
                 summary="The lesson's 5-node graph with h = 0 (Ch. 3) is a legal Dijkstra run "
                         "with path S-A-B-C-G of cost 8."),
-    _trace_test("trace_astar_4x4", 6, lesson.ASTAR_WORLD, tables.astar_lesson_rows,
+    _trace_test("trace_astar_4x4", 5, lesson.ASTAR_WORLD, tables.astar_lesson_rows,
                 lesson.ASTAR_COST, show_h=True,
                 summary="The lesson's 4x4 grid, 4-connected with Manhattan h (Ch. 5), is a "
                         "legal A* run with a path of cost 6."),
-    Test("solve.replay_8connected", GROUP, 5, (solve_case("replay_8connected", REPLAY_8,
+    Test("solve.replay_8connected", GROUP, 8, (solve_case("replay_8connected", REPLAY_8,
                                                           record="full"),),
          _check_replay, "On a small 8-connected world every pop has the lowest f and every "
                         "g, f and parent label is right after every step."),
@@ -326,15 +392,19 @@ TESTS = (
          _check_heuristic, "The heuristic read from the labels (h = f - g) is admissible and "
                            "consistent."),
     *(_optimal_test(res) for res in (1.0, 0.5, 0.25, 0.1)),
-    Test("solve.unreachable_goal", GROUP, 5, (solve_case("walled_off", WALLED_OFF),),
+    Test("solve.path_order", GROUP, 3, _witness_cases(), _check_path_order,
+         "`path` runs from x_init to x_goal, both included."),
+    Test("solve.unreachable_goal", GROUP, 4, (solve_case("walled_off", WALLED_OFF),
+                                              *_witness_cases()),
          _check_unreachable, "A walled-off goal: returns False, path stays None, no "
                              "exception, within the time budget."),
-    Test("solve.goal_blocked", GROUP, 3, (solve_case("goal_in_obstacle", GOAL_IN_OBSTACLE),
-                                          solve_case("goal_out_of_bounds", GOAL_OUT_OF_BOUNDS)),
+    Test("solve.goal_blocked", GROUP, 2, (solve_case("goal_in_obstacle", GOAL_IN_OBSTACLE),
+                                          solve_case("goal_out_of_bounds", GOAL_OUT_OF_BOUNDS),
+                                          *_witness_cases()),
          _check_goal_blocked, "A goal inside an obstacle or outside the bounds: returns False."),
-    Test("solve.start_is_goal", GROUP, 3, (solve_case("start_is_goal", START_IS_GOAL),),
+    Test("solve.start_is_goal", GROUP, 2, (solve_case("start_is_goal", START_IS_GOAL),),
          _check_start_is_goal, "x_init == x_goal gives True and path [x_init]."),
-    Test("solve.efficiency", GROUP, 5, (solve_case("optimal_res_0.25", EFFICIENCY),),
+    Test("solve.efficiency", GROUP, 4, (solve_case("optimal_res_0.25", EFFICIENCY),),
          _check_efficiency, "No more expansions than Dijkstra's bound, no state expanded "
                             "twice."),
 )
