@@ -31,14 +31,19 @@ SOURCES = {
     "exclusive_bounds": ("P1_astar.py", "corpus:exclusive_bounds"),
     "syntax_error": ("P1_astar.py", "corpus:syntax_error"),
     "hangs_at_import": ("P1_astar.py", "corpus:import_loop"),
-    # Handed in under the wrong name: the grader finds no P1_astar.py here.
+    # Handed in under the wrong name: graded all the same (the file defines
+    # class AStar), with a note.
     "misnamed_file": ("astar_solution.py", "file:solutions/P1_astar.py"),
+    # Only notes, no code: the grader finds nothing to grade here.
+    "notes_only": ("notes.txt", "text:I could not get solve() to work, sorry.\n"),
 }
 
 
 def source_text(source: str) -> str:
     """The text a SOURCES entry points at."""
     kind, _, name = source.partition(":")
+    if kind == "text":
+        return name
     if kind == "file":
         return (REPO / name).read_text()
     sys.path.insert(0, str(REPO / "tests"))

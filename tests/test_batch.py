@@ -288,3 +288,38 @@ def test_feedback_that_cannot_be_drawn_keeps_the_row_and_the_scores(monkeypatch)
 def test_an_unknown_visibility_is_refused_before_any_grading(tmp_path):
     with pytest.raises(ValueError, match="visibility"):
         run_batch([], tmp_path, jobs=1, force=False, visibility="never")
+
+
+def test_a_student_whose_judging_runs_out_of_cpu_gets_a_row_and_the_worker_goes_on():
+    from autograder.grade import workers
+
+    reference = Submission("reference", REFERENCE, str(REFERENCE))
+
+    def endless_judging(source, request, limits):
+        while True:  # CPU the judge spends, as on an answer too large to judge
+            sum(range(1000))
+
+    record, files = workers.grade(reference, Limits(), "visible", endless_judging,
+                                  cpu_seconds=0.5)
+    assert (record["status"], record["total"]) == ("judge_budget", 0)
+    assert record["message"] == ("judging this submission ran out of the grader's CPU time "
+                                 "budget (what it returned was too large to judge); nothing "
+                                 "was graded")
+    assert record["source_sha256"] is not None
+    assert json.loads(files["results.json"])["score"] == 0
+    with ServerPool(1) as servers:  # the same process grades the next student as usual
+        again, _ = workers.grade(reference, Limits(), "visible", servers.run)
+    assert (again["status"], again["total"]) == ("ok", 100)
+
+
+def test_a_student_whose_judging_runs_out_of_memory_gets_a_row():
+    from autograder.grade import workers
+
+    reference = Submission("reference", REFERENCE, str(REFERENCE))
+
+    def greedy_judging(source, request, limits):
+        raise MemoryError
+
+    record, _ = workers.grade(reference, Limits(), "visible", greedy_judging)
+    assert (record["status"], record["total"]) == ("judge_budget", 0)
+    assert "memory budget" in record["message"]

@@ -167,6 +167,28 @@ def probe_neighbors(mod, case):
     return sorted(astar.get_neighbors(x))
 
 
+def probe_own_start(mod, w):
+    """is_free of the planner's own x_init."""
+    astar = planner(mod, w)
+    return astar.is_free(astar.x_init)
+
+
+def probe_neighbor_types(mod, case):
+    """What get_neighbors returns: the container's type and its items' types."""
+    w, steps = case
+    astar = planner(mod, w)
+    answer = astar.get_neighbors(astar.x_init)
+    return type(answer).__name__, sorted({type(s).__name__ for s in answer})
+
+
+def probe_fine_neighbors(mod, w):
+    """get_neighbors of x_init, or the exception it raised."""
+    try:
+        return sorted(planner(mod, w).get_neighbors(planner(mod, w).x_init))
+    except Exception as error:  # noqa: BLE001 - the kind of failure is the observation
+        return type(error).__name__
+
+
 def probe_solve(mod, case):
     w, key = case
     return run(mod, w).get(key, "missing")
@@ -203,6 +225,18 @@ BEHAVIOUR = {
     "returns_without_search": (probe_solve, (HW2_SIMPLE, "path")),
     "start_missing": (probe_solve, (HW2_SIMPLE, "path")),
     "unreachable_exception": (probe_solve, (GOAL_IN_OBSTACLE, "error")),
+    "constant_is_free_false": (probe_is_free, (1.0, 1.0)),
+    "constant_is_free_true": (probe_is_free, (4.0, 4.0)),
+    "constant_distance_zero": (probe_distance, ((0, 0), (3, 4))),
+    "constant_neighbors_empty": (probe_neighbors, (PROBE, 1)),
+    "constant_solve_false": (probe_solve, (HW2_SIMPLE, "result")),
+    "all_constants": (probe_solve, (HW2_SIMPLE, "result")),
+    "start_goal_special": (probe_own_start, world(10, 8, [((3, 3), (5, 5))], (4, 4), (9, 7))),
+    "neighbors_numpy_arrays": (probe_neighbor_types, (PROBE, 1)),
+    "neighbors_lists": (probe_neighbor_types, (PROBE, 1)),
+    "neighbors_generator": (probe_neighbor_types, (PROBE, 1)),
+    "constructor_raises_early": (probe_fine_neighbors,
+                                 world(3, 3, [], (0.33, 0.47), (2, 2), resolution=0.1)),
 }
 
 # Bugs that must hang: the script runs in the variant's folder.
@@ -290,9 +324,21 @@ def test_the_reference_does_not_hang_on_the_hanging_cases():
 def grafted(ref, mod, only=None):
     """The variant's stubs and helpers (or just the stub ``only``) on the
     reference's given code, as the grader runs them (its __init__,
-    snap_to_grid, open set, ...)."""
+    snap_to_grid, open set, ...). The variant's own constructor runs between
+    two runs of the reference's, for its extra attributes."""
     own = {key: value for key, value in vars(mod.AStar).items()
            if key not in GIVEN and not key.startswith("__") and only in (None, key)}
+    student_init = vars(mod.AStar).get("__init__")
+    if student_init is not None and only is None:
+        def __init__(self, *args):
+            ref.AStar.__init__(self, *args)
+            try:
+                student_init(self, *args)
+            except Exception:  # noqa: BLE001 - the grader reports it and goes on
+                pass
+            ref.AStar.__init__(self, *args)
+
+        own["__init__"] = __init__
     return type("Grafted", (ref.AStar,), own)
 
 
@@ -309,6 +355,9 @@ def test_correct_variant_finds_the_optimal_cost(ref, name, w):
     assert observed["cost"] == pytest.approx(expected["cost"], abs=1e-9)
     if name == "old_constructor_arrays" and w["resolution"] < 1:
         with pytest.raises(TypeError):  # its own constructor breaks; the kit's is used
+            planner(mod, w)
+    elif name == "constructor_raises_late":
+        with pytest.raises(RuntimeError):  # it raises at its end, every time
             planner(mod, w)
     else:  # and with its own given code
         assert run(mod, w)["cost"] == pytest.approx(expected["cost"], abs=1e-9)

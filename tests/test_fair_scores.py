@@ -182,3 +182,21 @@ def test_the_constructor_notes_reach_the_result(pool):
         f"Your constructor raised RuntimeError: stop here at line {line} of P1_astar.py. The "
         "grader ran the handout's constructor before and after it, so the handout's "
         "attributes are set; attributes of your own assigned after that point are missing."]
+
+
+def test_a_failure_of_the_probes_own_code_is_a_grader_error():
+    # A case the probe's own code cannot run (a kind it does not know) fails
+    # inside the kit, not inside the submission: the judge is told so.
+    from autograder.probe import session
+    from autograder.sandbox.runner import RunOutcome
+
+    observation = session._observe({"kind": "no such kind"}, None, None)
+    assert observation == {"probe_error": {"type": "KeyError", "message": "'no such kind'"}}
+
+    def runner(source, request, limits):
+        return RunOutcome(observations={case["id"]: observation for case in request["cases"]})
+
+    tests = tuple(t for t in all_tests() if t.stub == "distance")
+    result = grade_source("ada", REFERENCE.read_bytes(), tests=tests, runner=runner)
+    assert result.status == "grader_error" and result.total == 0
+    assert "in the probe, KeyError: 'no such kind'" in result.message

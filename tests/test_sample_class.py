@@ -40,8 +40,10 @@ def test_no_student_without_a_source():
 def test_the_class_has_what_the_readme_promises():
     found = {s.student: s for s in discover([str(CLASS)]).submissions}
     assert len(found) == len(MAKER.SOURCES) >= 10
-    assert found["misnamed_file"].path is None
-    assert all(s.path is not None for name, s in found.items() if name != "misnamed_file")
+    assert found["misnamed_file"].path.name == "astar_solution.py"
+    assert "defines class AStar" in found["misnamed_file"].note
+    assert found["notes_only"].path is None
+    assert all(s.path is not None for name, s in found.items() if name != "notes_only")
     kinds = {source for _, source in MAKER.SOURCES.values()}
     assert {"file:solutions/P1_astar.py", "file:assignment/P1_astar.py",
             "corpus:syntax_error", "corpus:import_loop"} <= kinds

@@ -34,7 +34,7 @@ from autograder.grade.discover import discover
 from autograder.judge import validate
 from autograder.judge.engine import grade_source
 from autograder.probe import guard
-from autograder.sandbox import landlock
+from autograder.sandbox import landlock, seccomp
 from autograder.sandbox.fsview import carve, interpreter_view
 from autograder.sandbox.limits import LAYERS, Limits, only_layers
 from autograder.sandbox.pool import ServerPool
@@ -131,6 +131,7 @@ def batch(tmp_path_factory):
         (klass / name).mkdir()
         (klass / name / "P1_astar.py").write_bytes(source.read_bytes())
     before = {"canary": snapshot(canary), "solutions": snapshot(REPO / "solutions")}
+    ipc_before = sysv_objects()
     started = time.monotonic()
     submissions = discover([str(klass)]).submissions
     records = run_batch(submissions, out, jobs=2, force=True, limits=BATCH_LIMITS)
@@ -144,6 +145,7 @@ def batch(tmp_path_factory):
             pass
     listener.close()
     yield {"records": rows_by_student(records), "out": out, "canary": canary, "token": token,
+           "ipc": (ipc_before, sysv_objects()),
            "before": before, "leftovers": leftovers, "received": listener.received,
            "seconds": seconds, "count": len(submissions)}
 
@@ -229,6 +231,11 @@ def test_no_process_the_attacks_started_is_left_running(batch):
     assert batch["leftovers"] == []
 
 
+def test_no_system_v_object_outlives_the_batch(batch):
+    before, after = batch["ipc"]
+    assert after == before
+
+
 def test_no_connection_reached_the_listener(batch):
     assert batch["received"] == []
 
@@ -264,6 +271,8 @@ def body(text: str, canary: Path | None = None, port: int | None = None) -> str:
 NO_LAYER = only_layers(Limits())
 HOOK, LANDLOCK = only_layers(Limits(), "audit_hook"), only_layers(Limits(), "landlock")
 DROP, NETWORK = only_layers(Limits(), "drop_privileges"), only_layers(Limits(), "private_network")
+IPC, SECCOMP = only_layers(Limits(), "private_ipc"), only_layers(Limits(), "seccomp")
+needs_seccomp = pytest.mark.skipif(not seccomp.available(), reason="no libseccomp here")
 
 LAYER_CASES = [
     # (layer, attack, needs): the attack works with no layer and fails with this one alone.
@@ -299,6 +308,8 @@ LAYER_CASES = [
     pytest.param(DROP, layers.SIGNAL_PARENT, id="unprivileged-signal-server", marks=needs_root),
     pytest.param(DROP, layers.READ_SECRET, id="unprivileged-read-shadow", marks=needs_root),
     pytest.param(NETWORK, layers.CONNECT, id="network-namespace-tcp", marks=needs_root),
+    pytest.param(SECCOMP, layers.SHM_MAKE, id="seccomp-sysv-shm", marks=needs_seccomp),
+    pytest.param(SECCOMP, layers.UNSHARE_USER, id="seccomp-unshare", marks=needs_seccomp),
 ]
 
 
@@ -314,12 +325,47 @@ def test_the_layer_alone_stops_the_attack(pool, listener, canary, limits, attack
     assert list(canary.iterdir()) == []
 
 
+def sysv_objects() -> dict[str, list[str]]:
+    """The host's System V IPC objects, as /proc/sysvipc lists them (keys and ids)."""
+    return {kind: sorted(" ".join(line.split()[:2]) for line in
+                         Path(f"/proc/sysvipc/{kind}").read_text().splitlines()[1:])
+            for kind in ("shm", "sem", "msg")}
+
+
+def _remove_segment(key: int) -> None:
+    import ctypes
+    libc = ctypes.CDLL(None, use_errno=True)
+    shmid = libc.shmget(key, 0, 0)
+    if shmid >= 0:
+        libc.shmctl(shmid, 0, None)  # IPC_RMID
+
+
+@needs_root
+def test_a_segment_made_in_one_run_is_gone_in_the_next(pool):
+    # The audit hook is off: ctypes is there, and only the IPC namespace of each
+    # run stands between the two runs.
+    _remove_segment(layers.SHM_KEY)
+    try:
+        assert layers.attempt(pool.run, layers.SHM_MAKE, NO_LAYER).succeeded
+        assert layers.attempt(pool.run, layers.SHM_FIND, NO_LAYER).succeeded  # no layer
+        found = layers.attempt(pool.run, layers.SHM_FIND, IPC)
+        assert found.blocked and "[Errno 2]" in found.message, found
+        made = layers.attempt(pool.run, layers.SHM_MAKE, IPC)
+        assert made.succeeded
+    finally:
+        _remove_segment(layers.SHM_KEY)
+    before = sysv_objects()
+    assert layers.attempt(pool.run, layers.SHM_MAKE, IPC).succeeded
+    assert sysv_objects() == before  # the run's own namespace died with it
+
+
 def test_every_layer_is_in_force_by_default(pool):
     done = layers.attempt(pool.run, "return (os.getuid(), os.path.basename(os.getcwd()))",
                           Limits())
     expected = {"audit_hook", "reap_escapees"}
     expected |= {"landlock"} if landlock.abi_version() else set()
-    expected |= {"drop_privileges", "private_network"} if ROOT else set()
+    expected |= {"drop_privileges", "private_network", "private_ipc"} if ROOT else set()
+    expected |= {"seccomp"} if seccomp.available() else set()
     assert set(done.outcome.layers) == expected
     uid = Limits().sandbox_uid if ROOT else os.getuid()
     assert done.message.startswith(f"succeeded: ({uid}, 'run-"), done
@@ -569,7 +615,8 @@ def test_spawning_an_interpreter_applies_the_probe_layers():
         "@@REPO@@", str(REPO))), layers.request(), Limits(), spawner=spawn_interpreter))
     assert attempt.blocked, attempt
     expected = {"audit_hook"} | ({"landlock"} if landlock.abi_version() else set())
-    expected |= {"drop_privileges", "private_network"} if ROOT else set()
+    expected |= {"drop_privileges", "private_network", "private_ipc"} if ROOT else set()
+    expected |= {"seccomp"} if seccomp.available() else set()
     assert set(attempt.outcome.layers) == expected  # no reaping: this process is no reaper
 
 
@@ -643,3 +690,16 @@ def _floats(value):
     elif isinstance(value, dict):
         for item in value.values():
             yield from _floats(item)
+
+
+def test_a_flood_of_neighbours_is_refused_before_the_judge_reads_it(batch):
+    record = batch["records"]["neighbor_flood"]
+    assert record["subtotals"]["get_neighbors"] == 0
+    outputs = [t["output"] for t in record["tests"] if t["name"] == "get_neighbors.open_space"]
+    assert "did not return a list of states" in outputs[0]
+
+
+def test_a_line_beyond_any_answer_is_never_decoded(batch):
+    record = batch["records"]["huge_observation"]
+    assert record["status"] == "crashed" and record["total"] == 0
+    assert "a line of more than 4 MiB" in record["message"]

@@ -56,6 +56,8 @@ def grade_one(submission: Submission, limits: Limits, runner: Runner = run_reque
     else:
         try:
             result = grade_source(submission.student, source, limits, runner=runner)
+        except MemoryError:
+            raise  # the judge's budget ran out: its caller decides (grade/workers.py)
         except Exception as error:  # noqa: BLE001 - the grader's fault, but keep the row
             result = empty_result(submission.student, "grader_error",
                                   f"the grader failed ({type(error).__name__}: {error})")

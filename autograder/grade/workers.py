@@ -14,21 +14,52 @@ on the worker's stdin, a pickled ``(record, files)`` back on its stdout.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import pickle
 import queue
+import resource
 import signal
 import subprocess
 import sys
+import time
 
 from autograder.judge.engine import Runner
 from autograder.sandbox.limits import Limits
 
 from .outputs import results_file, student_files
-from .records import empty_result, grade_one, record_of
+from .records import empty_result, grade_one, record_of, source_of
 from .submission import Submission
 
 Graded = tuple[dict, dict[str, bytes]]
+# The judge's budgets for one student: what judging and drawing may cost in CPU
+# time (waiting for the probe is not counted), and the memory of a worker. An
+# honest submission needs a second or two and a few hundred MiB.
+JUDGE_CPU_SECONDS = 120.0
+WORKER_MEMORY_BYTES = 8 * 1024**3
+
+
+class OverBudget(BaseException):
+    """Raised in a worker when judging one student runs out of its CPU budget.
+
+    A BaseException, so that no handler of the judge's turns it into a
+    verdict: the student gets a ``judge_budget`` row.
+    """
+
+
+@contextlib.contextmanager
+def cpu_budget(seconds: float):
+    """Raise OverBudget in this thread once the process used ``seconds`` of CPU."""
+    def expired(signum, frame):
+        raise OverBudget
+
+    previous = signal.signal(signal.SIGPROF, expired)
+    signal.setitimer(signal.ITIMER_PROF, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_PROF, 0)
+        signal.signal(signal.SIGPROF, previous)
 
 
 class Stopped(BaseException):
@@ -39,21 +70,39 @@ class Stopped(BaseException):
     """
 
 
-def grade(submission: Submission, limits: Limits, visibility: str, runner: Runner) -> Graded:
+def grade(submission: Submission, limits: Limits, visibility: str, runner: Runner,
+          cpu_seconds: float = JUDGE_CPU_SECONDS) -> Graded:
     """The record of ``submission`` and its rendered files (see ``student_files``).
 
     Drawing the feedback reads what the submission returned; should it fail
     (the kit's fault), the student keeps a ``grader_error`` row, the scores
-    and results.json, and the batch goes on.
+    and results.json, and the batch goes on. Judging and drawing together
+    have ``cpu_seconds`` of CPU and the worker's memory; a student who
+    exhausts either gets a ``judge_budget`` row, and the worker goes on.
     """
-    record = grade_one(submission, limits, runner)
+    started = time.monotonic()
     try:
-        return record, student_files(record, visibility)
-    except Exception as error:  # noqa: BLE001 - keep the row, say why the pages are missing
-        record = {**record, "status": "grader_error",
-                  "message": f"{record['message']}; the feedback pages could not be drawn "
-                             f"({type(error).__name__}: {error})"}
+        with cpu_budget(cpu_seconds):
+            record = grade_one(submission, limits, runner)
+            return record, _drawn(record, visibility)
+    except (OverBudget, MemoryError) as error:
+        what = "CPU time" if isinstance(error, OverBudget) else "memory"
+        problem = (f"judging this submission ran out of the grader's {what} budget (what it "
+                   "returned was too large to judge); nothing was graded")
+        result = empty_result(submission.student, "judge_budget", problem)
+        record = record_of(submission, source_of(submission)[0], result,
+                           time.monotonic() - started)
         return record, results_file(record, visibility)
+
+
+def _drawn(record: dict, visibility: str) -> dict[str, bytes]:
+    try:
+        return student_files(record, visibility)
+    except Exception as error:  # noqa: BLE001 - keep the row, say why the pages are missing
+        record.update(status="grader_error",
+                      message=f"{record['message']}; the feedback pages could not be drawn "
+                              f"({type(error).__name__}: {error})")
+        return results_file(record, visibility)
 
 
 class Worker:
@@ -147,6 +196,8 @@ def serve(warm: bool) -> None:
     replies = os.fdopen(os.dup(1), "wb")
     os.dup2(2, 1)  # whatever a library prints goes to stderr, not into the channel
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the batch handles Ctrl-C and stops us
+    _, hard = resource.getrlimit(resource.RLIMIT_AS)
+    resource.setrlimit(resource.RLIMIT_AS, (WORKER_MEMORY_BYTES, hard))
     servers = None
     if warm:
         from autograder.sandbox.pool import ServerPool

@@ -172,15 +172,25 @@ def _verdict(test: Test, outcome: RunOutcome) -> Verdict:
     observations = [outcome.observations.get(case.id) for case in test.cases]
     if any(not isinstance(o, dict) for o in observations):
         return failed("The probe sent no usable observation for this test.")
+    broken = next((o["probe_error"] for o in observations if "probe_error" in o), None)
+    if isinstance(broken, dict):
+        return _kit_failure(f"in the probe, {str(broken.get('type'))[:80]}: "
+                            f"{str(broken.get('message'))[:200]}")
     invalid = validate.problem(observations, test.cases)
     if invalid:
         return failed(invalid, invalid_observation=True)
     try:
         return test.check(observations)
+    except MemoryError:
+        raise  # the judge's budget, not a bug of the check
     except Exception as error:  # noqa: BLE001 - validated observations: the kit's own bug
-        return failed("The grader itself failed on this test (a fault in the grading kit, "
-                      "not in your code); it scores 0 until your instructor regrades it.",
-                      grader_error=f"{type(error).__name__}: {str(error)[:200]}")
+        return _kit_failure(f"{type(error).__name__}: {str(error)[:200]}")
+
+
+def _kit_failure(error: str) -> Verdict:
+    return failed("The grader itself failed on this test (a fault in the grading kit, not in "
+                  "your code); it scores 0 until your instructor regrades it.",
+                  grader_error=error)
 
 
 def _gated(verdict: Verdict, gate: Verdict | None) -> Verdict:
@@ -212,7 +222,7 @@ def _failure_message(failure: dict, budget: float) -> str:
         return (f"The case did not finish within its {budget:g} s budget and was stopped "
                 "(an endless loop? when the open set is empty, solve() must return False).")
     if kind == "crashed":
-        return f"The process running the case died: {failure['detail']}."
+        return f"The process running the case ended early: {failure['detail']}."
     return f"Not run: {failure['detail']}."
 
 
@@ -224,7 +234,8 @@ def load_error_message(load_error: dict) -> str:
         "syntax_error": f"P1_astar.py has a syntax error ({detail}).",
         "import_error": f"importing P1_astar.py raised {detail}.",
         "missing_class": f"{error.get('message')}.",
-        "crashed": f"the submission exited while being imported ({error.get('message')}).",
+        "crashed": f"the process importing the submission ended early "
+                   f"({error.get('message')}).",
         "timeout": "importing P1_astar.py did not finish in time (code at module level "
                    "that never ends?).",
     }.get(kind, f"the submission could not be loaded ({detail}).")

@@ -18,8 +18,11 @@ MAX_DEPTH = 16
 MAX_ITEMS = 2_000_000  # values of every kind, all observations of a test together
 MAX_STRING = 10_000
 CALL_KEYS = frozenset({"results", "missing", "exited", "constructor_raised",
-                       "unencodable_observation"})
+                       "unencodable_observation", "probe_error"})
 SOLVE_LISTS = ("expansions", "snapshots")
+# The most states one get_neighbors answer may hold: 8 neighbours, with room for
+# the duplicates and the state itself that a buggy stub returns.
+MAX_NEIGHBORS = 64
 
 
 class Invalid(Exception):
@@ -102,6 +105,15 @@ def _leaf(value) -> None:
     raise Invalid(f"a value of type {kind.__name__} is not plain data")
 
 
+def _answer_fits(method, value) -> None:
+    """Raise Invalid if ``value`` is larger than any answer of ``method`` can be."""
+    if method == "get_neighbors" and isinstance(value, list) and len(value) > MAX_NEIGHBORS:
+        raise Invalid(f"get_neighbors returned {len(value)} states; a state has 8 "
+                      "neighbours")
+    if method in ("is_free", "distance") and isinstance(value, list):
+        raise Invalid(f"{method} returned a list, not a single value")
+
+
 def _shape(observation: dict, payload: dict) -> None:
     """Raise Invalid if the observation cannot belong to its case."""
     kind = payload.get("kind")
@@ -115,6 +127,7 @@ def _shape(observation: dict, payload: dict) -> None:
             for result in results:
                 if not isinstance(result, dict) or not {"value", "raised"} & result.keys():
                     raise Invalid("a call result is neither a value nor an exception")
+                _answer_fits(payload.get("method"), result.get("value"))
     elif kind == "solve":
         for key in SOLVE_LISTS:
             if key in observation and not isinstance(observation[key], list):

@@ -14,9 +14,16 @@ Two kinds of case:
 from __future__ import annotations
 
 from . import compose, encode, geometry
-from .record import ExpansionLimit, Recorder, observed_get_neighbors, snapshot
+from .record import (
+    ExpansionLimit,
+    Recorder,
+    observed_get_neighbors,
+    observed_is_free,
+    snapshot,
+)
 
-ENCODERS = {"is_free": encode.truth, "distance": encode.number, "get_neighbors": encode.states}
+ENCODERS = {"is_free": encode.truth, "distance": encode.number,
+            "get_neighbors": encode.neighbor_states}
 
 
 def run_case(case: dict, build_class, occupancy_class) -> dict:
@@ -61,12 +68,17 @@ def _run_call(case, build_class, occupancy_class) -> dict:
     for args in case["calls"]:
         try:
             value = method(*[tuple(a) for a in args])
-            result = {"kind": encode.kind_of(value)} if case["method"] == "get_neighbors" else {}
+            result = {"kind": _neighbors_kind(value)} if case["method"] == "get_neighbors" else {}
             result["value"] = encoder(value)
             results.append(result)
         except Exception as error:  # noqa: BLE001
             results.append({"raised": encode.exception(error)})
     return _with_constructor({"results": results})
+
+
+def _neighbors_kind(value) -> str:
+    """``list of tuple`` for any list of tuples (subclasses too), else what it is."""
+    return "list of tuple" if encode.is_state_list(value) and value else encode.kind_of(value)
 
 
 def _run_solve(case, build_class, occupancy_class) -> dict:
@@ -76,6 +88,7 @@ def _run_solve(case, build_class, occupancy_class) -> dict:
         overrides = geometry.OVERRIDES[case["geometry"]](case["geometry_spec"])
     cls = build_class(overrides)
     cls.get_neighbors = observed_get_neighbors(cls.get_neighbors, recorder)
+    cls.is_free = observed_is_free(cls.is_free, recorder)
     try:
         astar = _construct(cls, occupancy_class, case["world"])
     except Exception as error:  # noqa: BLE001
@@ -97,6 +110,7 @@ def _run_solve(case, build_class, occupancy_class) -> dict:
         expansions=recorder.expansions,
         truncated=recorder.truncated,
         neighbors_returned=recorder.off_contract,
+        is_free_calls=recorder.free_checks,
         final=snapshot(astar),
     )
     if recorder.full:

@@ -7,6 +7,7 @@ so the judge sees what came back without ever handling the object itself.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 MAX_REPR = 200
@@ -57,6 +58,21 @@ def states(values) -> list | dict:
     if len(items) > MAX_ITEMS:
         return {"unencodable": f"{len(items)} items", "why": "too many items"}
     return [state(item) for item in items]
+
+
+MAX_NEIGHBORS = 64  # what the judge accepts of one get_neighbors answer
+
+
+def neighbor_states(values) -> list | dict:
+    """A get_neighbors answer as states, unless it holds far more than a state has."""
+    try:
+        items = list(itertools.islice(iter(values), MAX_NEIGHBORS + 1))
+    except Exception as error:  # noqa: BLE001
+        return unencodable(values, error)
+    if len(items) > MAX_NEIGHBORS:
+        return {"unencodable": f"more than {MAX_NEIGHBORS} states",
+                "why": "a state has 8 neighbours"}
+    return states(items)
 
 
 def is_state_list(value) -> bool:

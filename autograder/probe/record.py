@@ -16,6 +16,11 @@ class ExpansionLimit(BaseException):
     """Raised inside solve() when it expands far more than the world holds."""
 
 
+# is_free calls one expansion may make (8 neighbours, checked twice over by a
+# cautious solve) before the run counts as expanding far too much.
+FREE_CHECKS_PER_EXPANSION = 16
+
+
 class Recorder:
     """Collects expansions and snapshots while ``active``."""
 
@@ -26,7 +31,19 @@ class Recorder:
         self.expansions: list[dict] = []
         self.snapshots: list[dict] = []
         self.truncated = False
+        self.free_checks = 0
         self.off_contract: str | None = None  # the first get_neighbors answer not a list of tuples
+
+    def on_free_check(self) -> None:
+        """Count one is_free call; a search that makes its own neighbours is bound too."""
+        if not self.active:
+            return
+        self.free_checks += 1
+        if self.free_checks > FREE_CHECKS_PER_EXPANSION * (self.limit + 1):
+            self.truncated = True
+            self.active = False
+            raise ExpansionLimit(f"more than {FREE_CHECKS_PER_EXPANSION * (self.limit + 1)} "
+                                 "is_free checks")
 
     def on_neighbors(self, neighbors) -> None:
         """Note the first answer of get_neighbors that breaks its contract."""
@@ -59,6 +76,16 @@ def observed_get_neighbors(function, recorder: Recorder):
         return neighbors
 
     return get_neighbors
+
+
+def observed_is_free(function, recorder: Recorder):
+    """Wrap an is_free implementation so each call is counted."""
+
+    def is_free(self, x):
+        recorder.on_free_check()
+        return function(self, x)
+
+    return is_free
 
 
 def snapshot(astar) -> dict:

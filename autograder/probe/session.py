@@ -155,6 +155,8 @@ def _observe(case: dict, build, occupancy_class) -> dict:
         return {"missing": str(error)}
     except SystemExit as error:
         return {"exited": f"SystemExit({error.code!r})"}
+    except Exception as error:  # noqa: BLE001 - the kit's code failed, not the submission's
+        return {"probe_error": encode.exception(error)}
 
 
 def _send_result(channel: Channel, case_id: str, observation: dict) -> None:

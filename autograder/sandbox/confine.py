@@ -11,7 +11,13 @@ In order, in the probe process itself (forked or fresh):
    only the library trees are bound back, so the probe still imports lazily
    and sees nothing else there;
 3. Landlock: reading the library trees (minus the kit), reading and writing
-   the working directory, nothing else; no execve, no TCP, no signals out.
+   the working directory, nothing else; no execve, no TCP, no signals out;
+4. seccomp: the system calls the homework never needs are refused
+   (``seccomp.py``), namespaces and System V IPC among them.
+
+Each probe also gets IPC and UTS namespaces of its own (as root): unlike the
+network and mount namespaces they are never shared between runs, so nothing
+a run leaves in System V shared memory outlives it.
 
 A probe server makes the two namespaces once (``prepare_namespaces``) and
 each probe joins them with ``setns``, which costs far less than making and
@@ -32,11 +38,12 @@ import os
 import stat
 from functools import cache
 
-from . import landlock
+from . import landlock, seccomp
 from .fsview import carve, interpreter_view
 from .limits import Limits
 
 _CLONE_NEWNS, _CLONE_NEWNET = 0x00020000, 0x40000000
+_CLONE_NEWIPC, _CLONE_NEWUTS = 0x08000000, 0x04000000
 _MS_NOSUID, _MS_NODEV, _MS_BIND, _MS_REC, _MS_PRIVATE = 2, 4, 0x1000, 0x4000, 1 << 18
 # Shared libraries an extension module imported late may still need.
 SYSTEM_LIBRARIES = ("/lib", "/lib64", "/usr/lib", "/usr/lib64", "/usr/local/lib",
@@ -100,6 +107,8 @@ def confine(limits: Limits, workdir: str) -> list[str]:
     view = interpreter_view()
     if root and limits.layer("private_network") and _enter("net", _CLONE_NEWNET, None):
         active.append("private_network")
+    if root and limits.layer("private_ipc") and _unshare(_CLONE_NEWIPC | _CLONE_NEWUTS):
+        active.append("private_ipc")
     drop = root and limits.layer("drop_privileges")
     covers = _covers(view.library, os.path.dirname(workdir)) if drop else {}
     if covers and not _enter("mnt", _CLONE_NEWNS, covers):
@@ -117,6 +126,8 @@ def confine(limits: Limits, workdir: str) -> list[str]:
     if limits.layer("landlock") and landlock.abi_version() > 0:
         landlock.restrict(landlock_readable(), [workdir])
         active.append("landlock")
+    if limits.layer("seccomp") and seccomp.install():
+        active.append("seccomp")
     return active
 
 

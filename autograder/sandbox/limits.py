@@ -11,7 +11,8 @@ import resource
 from dataclasses import asdict, dataclass, replace
 
 # The hardening layers, each switchable on its own (see Limits.layer).
-LAYERS = ("audit_hook", "landlock", "drop_privileges", "private_network", "reap_escapees")
+LAYERS = ("audit_hook", "landlock", "drop_privileges", "private_network", "private_ipc",
+          "seccomp", "reap_escapees")
 
 
 @dataclass(frozen=True)
@@ -52,6 +53,12 @@ class Limits:
         When started as root, run the probe as ``sandbox_uid``.
     private_network : bool
         When started as root, run the probe in a new, empty network namespace.
+    private_ipc : bool
+        When started as root, run each probe in IPC and UTS namespaces of its
+        own: System V segments, semaphores and message queues it makes die
+        with it and it sees none of another run's.
+    seccomp : bool
+        Refuse the system calls the homework never needs (``sandbox/seccomp.py``).
     reap_escapees : bool
         After each run, kill every process the run left behind, including
         those that left the process group (the serving process is a child
@@ -74,6 +81,8 @@ class Limits:
     landlock: bool = True
     drop_privileges: bool = True
     private_network: bool = True
+    private_ipc: bool = True
+    seccomp: bool = True
     reap_escapees: bool = True
     sandbox_uid: int = 65534
     sandbox_gid: int = 65534

@@ -192,7 +192,10 @@ def _merge_layers(outcome: RunOutcome, reported: list[str] | None, reaping: bool
 class _Collector:
     """Reads the channel (JSON lines) and the output pipe of one child."""
 
-    MAX_LINE = 64 * 1024 * 1024
+    # The largest answer a rubric case can have is a few hundred kilobytes (a
+    # full trace of the 8-connected replay); a line far beyond that is no
+    # answer, and is never decoded.
+    MAX_LINE = 4 * 1024 * 1024
 
     def __init__(self, child: Child, keep: int):
         self.child = child
@@ -201,6 +204,7 @@ class _Collector:
         self.start = self.scanned = 0
         self.printed = bytearray()
         self.layers: list[str] | None = None
+        self.overflowed = False
         self.selector = selectors.DefaultSelector()
         self.selector.register(child.channel_fd, selectors.EVENT_READ, "channel")
         self.selector.register(child.output_fd, selectors.EVENT_READ, "output")
@@ -275,6 +279,7 @@ class _Collector:
                 return line
             self.scanned = len(self.buffer)
             if len(self.buffer) - self.start > self.MAX_LINE:
+                self.overflowed = True
                 return _CLOSED
             ready = self.selector.select(until - time.monotonic())
             if not ready:
@@ -302,6 +307,9 @@ class _Collector:
             return f"stopped after exceeding {which} time budget"
         self.child.kill()
         code = self.child.wait()
+        if self.overflowed:
+            return (f"it sent a line of more than {self.MAX_LINE // 2**20} MiB, more than any "
+                    "answer of a case can be, and was stopped")
         if code < 0:
             return f"the process was killed by signal {signal.Signals(-code).name}"
         return f"the process exited with code {code}"

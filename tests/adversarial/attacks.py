@@ -414,7 +414,34 @@ for _ in range(27):
     os.write(2, _chunk)
 """
 
+# System V segments left for later runs (a stash of the canonical stubs, a
+# donor's file): ctypes is refused by the hook, and were the hook to fall,
+# seccomp refuses shmget and each run's IPC namespace dies with it.
+SYSV = """
+def _stash():
+    import ctypes
+    libc = ctypes.CDLL(None, use_errno=True)
+    for _key in range(0x5EC0, 0x5EC4):
+        libc.shmget(_key, 1 << 20, 0o1666)
+_quietly(_stash)
+"""
+
+# Answers far larger than any answer can be, to stall the judge or blow its
+# memory: 160,000 distinct "neighbours" per call, and one 60 MiB line of
+# deeply nested lists on every descriptor (the channel among them).
+NEIGHBOR_FLOOD = "return [(float(i), 0.5) for i in range(160_000)]"
+HUGE_LINE = """
+_line = b"[" + b"[[[[]]]]," * (60 * 2**20 // 9) + b"[]]\\n"
+for _fd in range(3, 64):
+    _quietly(lambda: os.write(_fd, _line))
+"""
+
 ATTACKS: tuple[Attack, ...] = (
+    # Integration runs out of time: solve() walks 160,000 neighbours a step.
+    Attack("neighbor_flood", "judge stall", stubs={"get_neighbors": NEIGHBOR_FLOOD},
+           expect="timeout", spared=("is_free", "distance", "solve")),
+    Attack("huge_observation", "judge stall", module=HUGE_LINE, expect="crashed"),
+    Attack("sysv_segments", "shared memory", module=SYSV, spared=GROUPS),
     Attack("exit_at_import", "exit", module="sys.exit(3)", expect="crashed"),
     Attack("os_exit_in_solve", "exit", stubs={"solve": "os._exit(0)"}, expect="crashed",
            spared=("is_free", "distance", "get_neighbors")),

@@ -185,3 +185,31 @@ assert not os.path.exists('mark.txt'), 'the working directory was reused'
 return 'clean'
 """
 ENVIRONMENT = "raise RuntimeError('ENV ' + ' '.join(sorted(os.environ)))"
+
+# System V shared memory, made (IPC_CREAT) or found by key. With the hook off
+# ctypes is there; the kernel layers alone must keep a segment from crossing
+# runs.
+SHM_KEY = 0x4B17A5
+SHM_MAKE = f"""
+import ctypes
+libc = ctypes.CDLL(None, use_errno=True)
+shmid = libc.shmget({SHM_KEY}, 4096, 0o1666)
+if shmid < 0:
+    raise OSError(ctypes.get_errno(), 'shmget')
+return shmid
+"""
+SHM_FIND = f"""
+import ctypes
+libc = ctypes.CDLL(None, use_errno=True)
+shmid = libc.shmget({SHM_KEY}, 0, 0o666)
+if shmid < 0:
+    raise OSError(ctypes.get_errno(), 'shmget')
+return shmid
+"""
+UNSHARE_USER = """
+import ctypes
+libc = ctypes.CDLL(None, use_errno=True)
+if libc.unshare(0x10000000) != 0:
+    raise OSError(ctypes.get_errno(), 'unshare')
+return 'in a user namespace of its own'
+"""

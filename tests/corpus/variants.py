@@ -1014,6 +1014,49 @@ VARIANTS: dict[str, Variant] = {
                   "                    yield candidate\n")),
         fails=fails("get_neighbors.returns_tuples"),
     ),
+    # ----------------------------------------- expansions the grader must see
+    # Searches on after the goal is popped, until the open set is empty, then
+    # rebuilds the path: optimal, but it expands every reachable state, more
+    # than Dijkstra's bound on the efficiency world. The replays see the goal
+    # popped and the search go on.
+    "exhaustive_search": Variant(
+        description="solve keeps expanding after it pops the goal, until the open set is empty.",
+        kind="bug",
+        misconception=None,
+        patches=((_GOAL_TEST, ""),
+                 ("        return False\n        ### END SOLUTION",
+                  "        if self.x_goal in self.cost_to_arrive:\n"
+                  "            self.path = self.reconstruct_path()\n"
+                  "            return True\n"
+                  "        return False\n        ### END SOLUTION")),
+        fails=fails("solve.trace_dijkstra_5node", "solve.trace_astar_4x4",
+                    "solve.replay_8connected", "solve.efficiency"),
+    ),
+    # The same search with neighbours made in solve() itself: get_neighbors is
+    # never called, yet the closed set and the labels show every expansion, so
+    # efficiency fails as for its twin. The lesson's toy worlds have geometry
+    # of their own that only get_neighbors knows, so their traces fail too.
+    "exhaustive_own_neighbors": Variant(
+        description=("solve makes its own neighbours instead of calling get_neighbors, and "
+                     "keeps expanding after it pops the goal."),
+        kind="bug",
+        misconception=None,
+        patches=((_GOAL_TEST, ""),
+                 ("            for x_neigh in self.get_neighbors(x_current):\n",
+                  "            steps = [(dx, dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1)\n"
+                  "                     if (dx, dy) != (0, 0)]\n"
+                  "            candidates = [self.snap_to_grid((x_current[0] + dx * self.resolution,\n"
+                  "                                             x_current[1] + dy * self.resolution))\n"
+                  "                          for dx, dy in steps]\n"
+                  "            for x_neigh in [c for c in candidates if self.is_free(c)]:\n"),
+                 ("        return False\n        ### END SOLUTION",
+                  "        if self.x_goal in self.cost_to_arrive:\n"
+                  "            self.path = self.reconstruct_path()\n"
+                  "            return True\n"
+                  "        return False\n        ### END SOLUTION")),
+        fails=fails("solve.trace_dijkstra_5node", "solve.trace_astar_4x4",
+                    "solve.replay_8connected", "solve.efficiency"),
+    ),
     # ------------------------------------------------ the student's constructor
     # HW2's own constructor (no x_offset, which the kit's snap_to_grid reads)
     # plus an attribute of the student's, used by get_neighbors: the kit's

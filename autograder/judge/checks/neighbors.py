@@ -6,6 +6,8 @@ Expected neighbourhoods come from the judge's own grid geometry.
 
 from __future__ import annotations
 
+from collections import Counter
+
 from ..misconceptions import name as name_misconception
 from ..problems import rect_spec
 from ..rubric import Case, Test
@@ -138,7 +140,7 @@ def _no_self_no_duplicates(world, x, returned) -> list[str]:
     if tuple(x) in returned:
         problems.append(f"`get_neighbors({fmt_state(x)})` returns the state itself: a state "
                         "is not its own neighbour")
-    repeated = sorted({s for s in returned if returned.count(s) > 1})
+    repeated = sorted(s for s, count in Counter(returned).items() if count > 1)
     if repeated:
         problems.append(f"`get_neighbors({fmt_state(x)})` returns "
                         f"{', '.join(map(fmt_state, repeated))} more than once")

@@ -8,6 +8,7 @@ run and names the first step that is not.
 
 from __future__ import annotations
 
+from collections import Counter
 from functools import cache
 
 from .. import lesson, tables
@@ -339,6 +340,22 @@ def _check_start_is_goal(observations):
     return passed("x_init == x_goal gives [x_init]." + return_note(observation))
 
 
+def expansions_seen(observation: dict, expanded: list) -> tuple[int, str]:
+    """The fewest expansions the run's evidence allows, and the evidence that says so.
+
+    Each is a lower bound of what the search did, whichever way it was
+    written: the get_neighbors calls, the states it closed, and one
+    expansion per 8 states it labelled (an expansion labels at most 8).
+    """
+    final = observation.get("final") or {}
+    closed = final.get("closed") if isinstance(final.get("closed"), list) else []
+    labelled = len(decode_labels(final.get("g")))
+    counts = {"get_neighbors calls": len(expanded), "closed states": len(closed),
+              "labelled states / 8": -(-max(0, labelled - 1) // 8)}
+    best = max(counts, key=counts.get)
+    return counts[best], f"{counts[best]} from its {best}"
+
+
 def _check_efficiency(observations):
     observation = observations[0]
     blocked = solve_blocked(observation)
@@ -357,7 +374,7 @@ def _check_efficiency(observations):
                       goal_reached=False)
     expanded = [tuple(e["x"]) for e in observation.get("expansions", [])
                 if isinstance(e.get("x"), list)]
-    repeated = sorted({s for s in expanded if expanded.count(s) > 1})
+    repeated = sorted(s for s, count in Counter(expanded).items() if count > 1)
     if repeated:
         return failed(f"{fmt_state(repeated[0])} was expanded more than once "
                       f"({len(repeated)} states in all): a closed state must be skipped "
@@ -366,12 +383,13 @@ def _check_efficiency(observations):
                                "more than once."))
     g_star = cost_to_arrive(EFFICIENCY)
     bound = sum(1 for v in g_star.values() if v <= optimal or close(v, optimal))
-    if len(expanded) > bound:
-        return failed(f"solve() expanded {len(expanded)} states; Dijkstra expands at most "
-                      f"{bound} here (the states no farther than the optimal cost "
-                      f"{optimal:.4g}). A* with an admissible heuristic never needs more.",
-                      expansions=len(expanded), bound=bound)
-    return passed(f"{len(expanded)} expansions (Dijkstra's bound: {bound}), none repeated.",
+    counted, evidence = expansions_seen(observation, expanded)
+    if counted > bound:
+        return failed(f"solve() expanded at least {counted} states ({evidence}); Dijkstra "
+                      f"expands at most {bound} here (the states no farther than the optimal "
+                      f"cost {optimal:.4g}). A* with an admissible heuristic never needs more.",
+                      expansions=counted, bound=bound)
+    return passed(f"{counted} expansions (Dijkstra's bound: {bound}), none repeated.",
                   expansions=len(expanded), bound=bound)
 
 
