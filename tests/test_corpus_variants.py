@@ -225,6 +225,8 @@ BEHAVIOUR = {
     "returns_without_search": (probe_solve, (HW2_SIMPLE, "path")),
     "start_missing": (probe_solve, (HW2_SIMPLE, "path")),
     "unreachable_exception": (probe_solve, (GOAL_IN_OBSTACLE, "error")),
+    "exhaustive_search": (probe_solve, (HW2_SIMPLE, "expansions")),
+    "exhaustive_own_neighbors": (probe_solve, (HW2_SIMPLE, "expansions")),
     "constant_is_free_false": (probe_is_free, (1.0, 1.0)),
     "constant_is_free_true": (probe_is_free, (4.0, 4.0)),
     "constant_distance_zero": (probe_distance, ((0, 0), (3, 4))),

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import re
 import sys
-import types
 
 import pytest
 from corpus.variants import REFERENCE
@@ -121,10 +120,18 @@ def test_a_passing_check_is_not_a_grader_error(pool):
 # ------------------------------------------------- the student's constructor
 
 
-def _student_module(init_source: str) -> type:
-    module = types.ModuleType("P1_astar_test")
-    exec(compile("class AStar:\n" + init_source, "student.py", "exec"), module.__dict__)
-    return module.AStar
+def _student_module(init_source: str, folder) -> type:
+    """The class of a P1_astar.py holding ``init_source``, loaded as the probe loads it."""
+    from autograder.probe.session import load_module
+
+    path = folder / "P1_astar.py"
+    path.write_text("class AStar:\n" + init_source)
+    saved = sys.modules.get("P1_astar")
+    yield load_module("P1_astar", str(path)).AStar
+    if saved is None:
+        sys.modules.pop("P1_astar", None)
+    else:
+        sys.modules["P1_astar"] = saved
 
 
 def _given() -> type:
@@ -145,27 +152,28 @@ def _construct(student: type):
         compose.constructor_report)
 
 
-def test_the_students_extra_attributes_survive_and_given_ones_keep_the_kits_values():
-    student = _student_module(
-        "    def __init__(self, lo, hi, x_init, x_goal, occupancy, resolution=1):\n"
-        "        self.resolution = 2 * resolution\n"
-        "        self.moves = [(1, 0), (0, 1)]\n")
-    astar, report = _construct(student)
+def test_the_students_extra_attributes_survive_and_given_ones_keep_the_kits_values(tmp_path):
+    for student in _student_module(
+            "    def __init__(self, lo, hi, x_init, x_goal, occupancy, resolution=1):\n"
+            "        self.resolution = 2 * resolution\n"
+            "        self.moves = [(1, 0), (0, 1)]\n", tmp_path):
+        astar, report = _construct(student)
     assert astar.moves == [(1, 0), (0, 1)]
     assert astar.resolution == 1 and astar.x_offset == (1, 1)
     assert report == {"changed": ["resolution"]}
 
 
-def test_a_constructor_that_raises_is_reported_with_its_line():
-    student = _student_module(
-        "    def __init__(self, *args):\n"
-        "        self.before = True\n"
-        "        raise ValueError('not yet')\n"
-        "        self.after = True\n")
-    astar, report = _construct(student)
+def test_a_constructor_that_raises_is_reported_with_its_line(tmp_path):
+    for student in _student_module(
+            "    def __init__(self, *args):\n"
+            "        self.before = True\n"
+            "        raise ValueError('not yet')\n"
+            "        self.after = True\n", tmp_path):
+        astar, report = _construct(student)
     assert astar.before is True and not hasattr(astar, "after")
     assert astar.open_set == {(1, 1)}
-    assert report == {"raised": {"type": "ValueError", "message": "not yet", "line": 4}}
+    assert report == {"raised": {"type": "ValueError", "message": "not yet", "line": 4,
+                                 "code": "raise ValueError('not yet')"}}
 
 
 def test_the_constructor_notes_reach_the_result(pool):
@@ -179,7 +187,8 @@ def test_the_constructor_notes_reach_the_result(pool):
     line = source.splitlines().index("        raise RuntimeError('stop here')") + 1
     assert result.total == 10
     assert result.notes == [
-        f"Your constructor raised RuntimeError: stop here at line {line} of P1_astar.py. The "
+        f"Your constructor raised RuntimeError at line {line} of P1_astar.py: `raise "
+        "RuntimeError('stop here')`. The "
         "grader ran the handout's constructor before and after it, so the handout's "
         "attributes are set; attributes of your own assigned after that point are missing."]
 

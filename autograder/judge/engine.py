@@ -18,6 +18,7 @@ from autograder.sandbox.runner import RunOutcome, run_request
 from autograder.sandbox.workdir import resource_path
 
 from . import validate
+from .checks.common import raised_text
 from .gates import CALL_GROUPS, constant_answer
 from .misconceptions import describe
 from .misconceptions import name as name_misconception
@@ -134,10 +135,7 @@ def constructor_notes(outcomes: dict[str, RunOutcome]) -> list[str]:
                 changed.update(n for n in report["changed"] if n in GIVEN_ATTRIBUTES)
     notes = []
     if raised:
-        line = raised.get("line")
-        where = f" at line {line} of P1_astar.py" if isinstance(line, int) else ""
-        notes.append(f"Your constructor raised {str(raised.get('type'))[:80]}: "
-                     f"{str(raised.get('message'))[:200]}{where}. The grader ran the "
+        notes.append(f"Your constructor raised {raised_text(raised)}. The grader ran the "
                      "handout's constructor before and after it, so the handout's attributes "
                      "are set; attributes of your own assigned after that point are missing.")
     if changed:
@@ -232,7 +230,7 @@ def load_error_message(load_error: dict) -> str:
     detail = f"{error.get('type')}: {error.get('message')}"
     return {
         "syntax_error": f"P1_astar.py has a syntax error ({detail}).",
-        "import_error": f"importing P1_astar.py raised {detail}.",
+        "import_error": f"importing P1_astar.py raised {raised_text(error)}.",
         "missing_class": f"{error.get('message')}.",
         "crashed": f"the process importing the submission ended early "
                    f"({error.get('message')}).",

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from .checks.common import raised_text
 from .problems import Problem, State
 
 EPS = 1e-9
@@ -169,7 +170,7 @@ def replay(problem: Problem, observation: dict) -> Replay:
     if observation.get("raised"):
         error = observation["raised"]
         return _fail(result, "raised", final_step,
-                     f"solve() raised {error.get('type')}: {error.get('message')}")
+                     f"solve() raised {raised_text(error)}")
     return _check_stop(result, search, observation, final_step, show)
 
 

@@ -122,8 +122,7 @@ def _initialiser(student_init, given_init):
         try:
             student_init(self, *args, **kwargs)
         except Exception as error:  # noqa: BLE001 - reported; the kit's constructor decides
-            report["raised"] = {**encode.exception(error),
-                                "line": _student_line(error, student_init)}
+            report["raised"] = encode.exception(error)
         theirs = {name: vars(self)[name] for name in GIVEN_ATTRIBUTES if name in vars(self)}
         given_init(self, *args, **kwargs)
         changed = [name for name, value in theirs.items()
@@ -138,17 +137,6 @@ def _initialiser(student_init, given_init):
 
 # What the student's constructor did in the last construction (see _initialiser).
 constructor_report: dict = {}
-
-
-def _student_line(error: BaseException, function) -> int | None:
-    """The line of the student's file where ``error`` was raised, if it was there."""
-    filename, line = function.__code__.co_filename, None
-    tb = error.__traceback__
-    while tb is not None:
-        if tb.tb_frame.f_code.co_filename == filename:
-            line = tb.tb_lineno
-        tb = tb.tb_next
-    return line
 
 
 def _same(mine, kits) -> bool:

@@ -8,9 +8,12 @@ so the judge sees what came back without ever handling the object itself.
 from __future__ import annotations
 
 import itertools
+import linecache
 import math
+import sys
 
 MAX_REPR = 200
+MAX_CODE = 160
 MAX_ITEMS = 200_000
 
 
@@ -101,8 +104,41 @@ def label_map(mapping, value_encoder=number) -> list | dict:
 
 
 def exception(error: BaseException) -> dict:
-    """Describe an exception raised by student code."""
+    """Describe an exception raised by student code: its type, text and line.
+
+    The text is whatever the submission put there (the inputs of hidden cases
+    read from the probe's frames, paths of the machine): the judge never shows
+    it to the student (``judge/checks/common.raised_text``), who is told the
+    type, and the line of their file where it was raised with its code.
+    """
+    described = {"type": _short_repr(type(error).__name__),
+                 "message": _short_repr(str(error))}
+    line = _student_line(error)
+    if line is not None:
+        described["line"], described["code"] = line
+    return described
+
+
+def kit_exception(error: BaseException) -> dict:
+    """Describe an exception of the kit's own code, for the instructor."""
     return {"type": type(error).__name__, "message": _short_repr(str(error))}
+
+
+STUDENT_MODULE = "P1_astar"
+
+
+def _student_line(error: BaseException) -> tuple[int, str] | None:
+    """The last line of the submission the traceback passes through, with its code."""
+    module = sys.modules.get(STUDENT_MODULE)
+    filename = getattr(module, "__file__", None)
+    found, tb = None, error.__traceback__
+    while tb is not None:
+        if filename and tb.tb_frame.f_code.co_filename == filename:
+            found = tb.tb_lineno
+        tb = tb.tb_next
+    if found is None:
+        return None
+    return found, linecache.getline(filename, found).strip()[:MAX_CODE]
 
 
 def unencodable(value, error: BaseException | None = None) -> dict:

@@ -136,7 +136,8 @@ def _load_submission(channel: Channel, path: str) -> type:
     try:
         return student_class(load_module("P1_astar", path))
     except SystemExit as error:
-        kind, detail = "crashed", {"type": "SystemExit", "message": f"exit code {error.code!r}"}
+        kind, detail = "crashed", {"type": "SystemExit",
+                                   "message": f"exit code {_exit_code(error)}"}
     except SyntaxError as error:
         kind, detail = "syntax_error", {"type": type(error).__name__,
                                         "message": f"line {error.lineno}: {error.msg}"}
@@ -154,9 +155,15 @@ def _observe(case: dict, build, occupancy_class) -> dict:
     except MissingPart as error:
         return {"missing": str(error)}
     except SystemExit as error:
-        return {"exited": f"SystemExit({error.code!r})"}
+        return {"exited": f"SystemExit({_exit_code(error)})"}
     except Exception as error:  # noqa: BLE001 - the kit's code failed, not the submission's
-        return {"probe_error": encode.exception(error)}
+        return {"probe_error": encode.kit_exception(error)}
+
+
+def _exit_code(error: SystemExit) -> str:
+    """The exit code as the student may see it: a number, or only the code's type."""
+    code = error.code
+    return repr(code) if code is None or isinstance(code, int) else type(code).__name__
 
 
 def _send_result(channel: Channel, case_id: str, observation: dict) -> None:

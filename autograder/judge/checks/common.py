@@ -35,6 +35,19 @@ def _is_state(v) -> bool:
     return isinstance(v, list) and len(v) == 2 and all(isinstance(c, float) for c in v)
 
 
+def raised_text(error: dict) -> str:
+    """What the student is told of an exception: its type, and the line it came from.
+
+    The probe sends no exception text (see ``probe/encode.exception``).
+    """
+    kind = str(error.get("type"))[:80]
+    line = error.get("line")
+    if not isinstance(line, int):
+        return f"{kind} (not in a line of P1_astar.py: in code your stub called)"
+    code = str(error.get("code") or "").replace("`", "'")[:160]
+    return f"{kind} at line {line} of P1_astar.py" + (f": `{code}`" if code else "")
+
+
 def not_started(observation: dict, during: str, after_constructor: str = "") -> Verdict | None:
     """A verdict when the submission never got to the graded call, else None.
 
@@ -48,8 +61,8 @@ def not_started(observation: dict, during: str, after_constructor: str = "") -> 
                       exited=True)
     if "constructor_raised" in observation:
         error = observation["constructor_raised"]
-        return failed(f"Constructing AStar raised {error['type']}: {error['message']}"
-                      f"{after_constructor}.", raised=error["type"])
+        return failed(f"Constructing AStar raised {raised_text(error)}{after_constructor}.",
+                      raised=error.get("type"))
     return None
 
 
@@ -69,7 +82,7 @@ def raised_message(method: str, args, error: dict) -> str:
     call = f"{method}({', '.join(fmt_state(a) for a in args)})"
     if error.get("type") == "NotImplementedError":
         return f"`{call}` raised NotImplementedError: the stub is not implemented yet."
-    return f"`{call}` raised {error.get('type')}: {error.get('message')}"
+    return f"`{call}` raised {raised_text(error)}"
 
 
 def listing(lines: list[str]) -> str:

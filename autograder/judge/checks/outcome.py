@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..misconceptions import name
 from ..verdict import Verdict, failed
-from .common import not_started
+from .common import not_started, raised_text
 
 NOTE_NOT_BOOL = ("Note: solve() returned a {kind}, not True/False as the docstring asks; "
                  "it was judged by its truth value.")
@@ -29,7 +29,7 @@ def solve_blocked(observation: dict) -> Verdict | None:
         if error.get("type") == "NotImplementedError":
             return failed("solve() raised NotImplementedError: the stub is not implemented "
                           "yet.", raised="NotImplementedError")
-        return failed(f"solve() raised {error.get('type')}: {error.get('message')}",
+        return failed(f"solve() raised {raised_text(error)}.",
                       raised=error.get("type"))
     return None
 
