@@ -118,3 +118,31 @@ def test_a_search_that_is_not_astar_costs_more_than_a_slip_in_the_path(graded):
     assert slips == 3
     assert min(lost(n) for n in ("bfs_order", "dijkstra", "greedy",
                                  "weighted_heuristic")) == 8 > slips
+
+
+# Two seeds of per-submission worlds (judge/placement.py) on every run; the
+# closing note of the issue records the same under 20 seeds.
+SEEDS = (3, 2**33 + 5)
+
+
+@pytest.fixture(scope="module")
+def graded_seeded():
+    """Every variant's SubmissionResult under each of SEEDS."""
+    with ServerPool(2) as pool, ThreadPoolExecutor(2) as threads:
+        def grade(job):
+            seed, name = job
+            return job, grade_source(name, source_of(name).encode(), runner=pool.run,
+                                     seed=seed)
+
+        return dict(threads.map(grade, [(s, n) for s in SEEDS for n in sorted(VARIANTS)]))
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_every_variant_loses_the_same_tests_wherever_its_worlds_lie(graded_seeded, seed):
+    differ = {name: sorted(failed_tests(graded_seeded[seed, name]) ^ variant.fails)
+              for name, variant in VARIANTS.items()
+              if failed_tests(graded_seeded[seed, name]) != variant.fails}
+    assert differ == {}
+    for name, variant in VARIANTS.items():
+        if variant.kind == "correct":
+            assert graded_seeded[seed, name].total == 100, name

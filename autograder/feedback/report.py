@@ -18,6 +18,7 @@ from pathlib import Path
 import jinja2
 import mistune
 
+from autograder.judge.placement import shifted
 from autograder.judge.rubric import GROUPS
 from autograder.judge.worlds import by_name
 
@@ -67,6 +68,9 @@ def pictures_for(record: dict, shown: list[Shown]) -> dict[str, bytes]:
         wanted = item.name == ALWAYS_PICTURED or not item.passed
         if item.withheld or world is None or not wanted:
             continue
+        shift = evidence.get("shift")
+        if isinstance(shift, list) and len(shift) == 2 and any(shift):
+            world = shifted(world, tuple(shift))  # where this submission's world lay
         item.picture = f"{item.name}.png"
         pictures[item.picture] = run_picture(world, evidence.get("path"),
                                              evidence.get("expanded") or [],

@@ -1,8 +1,9 @@
 """Grade a list of submissions into an output folder, resumably.
 
-A student whose finished record is already in the folder, for the same file
-and the same rubric, is skipped unless ``force`` is set; every other student
-is graded and written as soon as they are done. The class files (grades.csv,
+A student whose finished record is already in the folder, for the same file,
+the same rubric and the same worlds (course secret), is skipped unless
+``force`` is set; every other student is graded and written as soon as they
+are done. The class files (grades.csv,
 tests.csv) are then rebuilt from the records, so a batch interrupted at any
 point and run again ends with exactly one row per student.
 
@@ -24,6 +25,7 @@ from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
+from autograder.judge.placement import seed_for
 from autograder.sandbox.limits import Limits
 
 from . import reap
@@ -35,25 +37,30 @@ from .workers import WorkerPool
 Progress = Callable[[Submission, "dict | None"], None]
 
 
-def is_done(out: Path, submission: Submission) -> bool:
-    """True if the folder holds a finished record for this very file and rubric."""
+def is_done(out: Path, submission: Submission, secret: bytes | None = None) -> bool:
+    """True if the folder holds a finished record for this very file, rubric and worlds."""
     record = read_record(out, submission.student)
     if record is None:
         return False
     source, _ = source_of(submission)
+    seed = None if secret is None or source is None else seed_for(
+        secret, submission.student, source)
     return (record.get("source_sha256") == digest(source)
             and record.get("rubric") == rubric_version()
+            and record.get("world_seed") == seed
             and record.get("duplicate_of") == submission.duplicate_of)
 
 
-def pending(submissions: list[Submission], out: Path, force: bool) -> list[Submission]:
+def pending(submissions: list[Submission], out: Path, force: bool,
+            secret: bytes | None = None) -> list[Submission]:
     """The submissions a run must grade (all of them with ``force``)."""
-    return [s for s in submissions if force or not is_done(out, s)]
+    return [s for s in submissions if force or not is_done(out, s, secret)]
 
 
 def run_batch(submissions: list[Submission], out: Path, jobs: int, force: bool,
               limits: Limits | None = None, progress: Progress | None = None,
-              warm: bool = True, visibility: str = "visible") -> list[dict]:
+              warm: bool = True, visibility: str = "visible",
+              secret: bytes | None = None) -> list[dict]:
     """Grade every submission not already done; return all records, sorted.
 
     Each job is a worker process; with ``warm`` (the default) it has a warm
@@ -62,7 +69,8 @@ def run_batch(submissions: list[Submission], out: Path, jobs: int, force: bool,
     ``progress(submission, record)`` is called per student as they finish
     (``record`` None: skipped, already graded). ``visibility`` is that of
     hidden tests in results.json and the feedback pages (``visible`` or
-    ``after_published``).
+    ``after_published``). With the course ``secret`` each submission's
+    hidden worlds are its own (``judge/placement.py``).
     """
     from autograder.feedback.report import VISIBILITIES
 
@@ -70,13 +78,13 @@ def run_batch(submissions: list[Submission], out: Path, jobs: int, force: bool,
         raise ValueError(f"visibility must be one of {VISIBILITIES}, got {visibility!r}")
     limits = limits or Limits()
     out.mkdir(parents=True, exist_ok=True)
-    todo = pending(submissions, out, force)
+    todo = pending(submissions, out, force, secret)
     if progress:
         for submission in submissions:
             if submission not in todo:
                 progress(submission, None)
     if todo:
-        _grade_all(todo, out, jobs, limits, progress, warm, visibility)
+        _grade_all(todo, out, jobs, limits, progress, warm, visibility, secret)
     records = collect(out, submissions)
     write_class_files(out, records)
     return records
@@ -92,14 +100,16 @@ def collect(out: Path, submissions: list[Submission]) -> list[dict]:
 
 
 def _grade_all(todo: list[Submission], out: Path, jobs: int, limits: Limits,
-               progress: Progress | None, warm: bool, visibility: str) -> None:
+               progress: Progress | None, warm: bool, visibility: str,
+               secret: bytes | None) -> None:
     jobs = max(1, min(jobs, len(todo)))
     spare = frozenset(reap.children())  # a host process's own children are not ours
     workers = WorkerPool(jobs, warm)
     # Threads only wait on the workers: the work itself is in the processes.
     executor = ThreadPoolExecutor(max_workers=jobs, thread_name_prefix="astar-grade")
     try:
-        futures = {executor.submit(workers.grade, s, limits, visibility): s for s in todo}
+        futures = {executor.submit(workers.grade, s, limits, visibility, secret): s
+                   for s in todo}
         # Records are written here, in the main thread, and only here: once an
         # interrupt leaves this loop, nothing else reaches the disk.
         for future in as_completed(futures):

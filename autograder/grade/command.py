@@ -62,6 +62,13 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="hidden tests in results.json and feedback pages: shown now "
                              "(visible, the default) or once grades are published; "
                              "use --force to rewrite pages already written")
+    parser.add_argument("--secret", type=Path, metavar="FILE",
+                        help="the course secret that places each submission's hidden worlds "
+                             "(default: $ASTAR_KIT_SECRET, else ~/.config/astar-kit/"
+                             "course-secret, made on first use; keep it, regrades need it)")
+    parser.add_argument("--fixed-worlds", action="store_true",
+                        help="grade every submission on the rubric's worlds as defined, "
+                             "without a secret (a lookup table of the feedback then works)")
     parser.add_argument("--list", action="store_true",
                         help="only list the students found and where, then stop")
 
@@ -86,6 +93,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _grade(args: argparse.Namespace, submissions) -> int:
+    from autograder.judge.placement import course_secret
+
     from . import reap
     from .batch import pending, run_batch
     from .progress import reporter
@@ -95,17 +104,22 @@ def _grade(args: argparse.Namespace, submissions) -> int:
         args.out.mkdir(parents=True, exist_ok=True)
     except OSError as error:
         return _fail(f"cannot create {args.out}: {error.strerror}")
-    todo = pending(submissions, args.out, args.force)
+    try:
+        secret = None if args.fixed_worlds else course_secret(args.secret)
+    except OSError as error:
+        return _fail(f"cannot read or make the course secret: {error}")
+    todo = pending(submissions, args.out, args.force, secret)
     print(f"{_found_line(submissions)}; {len(todo)} to grade, "
           f"{len(submissions) - len(todo)} already graded (skipped)", file=sys.stderr)
     spare = frozenset(reap.children())
     try:
         with _sigterm_interrupts(), reporter(len(submissions)) as progress:
             records = run_batch(submissions, args.out, args.jobs, args.force,
-                                progress=progress, visibility=args.visibility)
+                                progress=progress, visibility=args.visibility,
+                                secret=secret)
     except KeyboardInterrupt:
         reap.kill_descendants(spare)  # a safety net: the batch has already done this
-        done = _saved(args.out, submissions)
+        done = _saved(args.out, submissions, secret)
         print(f"astar-kit grade: interrupted; {done} of {len(submissions)} students are "
               f"graded and saved in {args.out}; run the same command again to resume",
               file=sys.stderr)
@@ -115,11 +129,11 @@ def _grade(args: argparse.Namespace, submissions) -> int:
     return 0
 
 
-def _saved(out: Path, submissions) -> int:
+def _saved(out: Path, submissions, secret: bytes | None) -> int:
     """How many of ``submissions`` have a finished record in ``out``."""
     from .batch import is_done
 
-    return sum(1 for s in submissions if is_done(out, s))
+    return sum(1 for s in submissions if is_done(out, s, secret))
 
 
 def _found_line(submissions) -> str:

@@ -14,6 +14,7 @@ import time
 
 from autograder import __version__
 from autograder.judge.engine import Runner, SubmissionResult, TestResult, grade_source
+from autograder.judge.placement import seed_for
 from autograder.judge.rubric import GROUPS, all_tests
 from autograder.sandbox.limits import Limits
 from autograder.sandbox.runner import run_request
@@ -47,21 +48,31 @@ def digest(source: bytes | None) -> str | None:
     return hashlib.sha256(source).hexdigest() if source is not None else None
 
 
-def grade_one(submission: Submission, limits: Limits, runner: Runner = run_request) -> dict:
-    """Grade one submission and return its record (never raises for the student)."""
+def grade_one(submission: Submission, limits: Limits, runner: Runner = run_request,
+              secret: bytes | None = None) -> dict:
+    """Grade one submission and return its record (never raises for the student).
+
+    With the course ``secret``, the hidden worlds are placed for this
+    student and this file (``judge/placement.py``); without, they stay where
+    the rubric defines them.
+    """
     started = time.monotonic()
     source, problem = source_of(submission)
+    seed = None
     if source is None:
         result = empty_result(submission.student, "no_submission", problem)
     else:
+        seed = None if secret is None else seed_for(secret, submission.student, source)
         try:
-            result = grade_source(submission.student, source, limits, runner=runner)
+            result = grade_source(submission.student, source, limits, runner=runner,
+                                  seed=seed)
         except MemoryError:
             raise  # the judge's budget ran out: its caller decides (grade/workers.py)
         except Exception as error:  # noqa: BLE001 - the grader's fault, but keep the row
             result = empty_result(submission.student, "grader_error",
                                   f"the grader failed ({type(error).__name__}: {error})")
-    return record_of(submission, source, result, time.monotonic() - started)
+    return {**record_of(submission, source, result, time.monotonic() - started),
+            "world_seed": seed}
 
 
 def empty_result(student: str, status: str, problem: str) -> SubmissionResult:

@@ -71,7 +71,7 @@ class Stopped(BaseException):
 
 
 def grade(submission: Submission, limits: Limits, visibility: str, runner: Runner,
-          cpu_seconds: float = JUDGE_CPU_SECONDS) -> Graded:
+          cpu_seconds: float = JUDGE_CPU_SECONDS, secret: bytes | None = None) -> Graded:
     """The record of ``submission`` and its rendered files (see ``student_files``).
 
     Drawing the feedback reads what the submission returned; should it fail
@@ -83,7 +83,7 @@ def grade(submission: Submission, limits: Limits, visibility: str, runner: Runne
     started = time.monotonic()
     try:
         with cpu_budget(cpu_seconds):
-            record = grade_one(submission, limits, runner)
+            record = grade_one(submission, limits, runner, secret)
             return record, _drawn(record, visibility)
     except (OverBudget, MemoryError) as error:
         what = "CPU time" if isinstance(error, OverBudget) else "memory"
@@ -113,10 +113,11 @@ class Worker:
             [sys.executable, "-m", "autograder.grade.workers", "warm" if warm else "cold"],
             stdin=subprocess.PIPE, stdout=subprocess.PIPE)
 
-    def grade(self, submission: Submission, limits: Limits, visibility: str) -> Graded | None:
+    def grade(self, submission: Submission, limits: Limits, visibility: str,
+              secret: bytes | None = None) -> Graded | None:
         """Have the worker grade one student; None if it died on the way."""
         try:
-            pickle.dump((submission, limits, visibility), self.process.stdin)
+            pickle.dump((submission, limits, visibility, secret), self.process.stdin)
             self.process.stdin.flush()
             return pickle.load(self.process.stdout)
         except (OSError, EOFError, pickle.UnpicklingError):
@@ -150,7 +151,8 @@ class WorkerPool:
         for _ in range(max(1, size)):
             self.idle.put(Worker(warm))
 
-    def grade(self, submission: Submission, limits: Limits, visibility: str) -> Graded:
+    def grade(self, submission: Submission, limits: Limits, visibility: str,
+              secret: bytes | None = None) -> Graded:
         """Grade one student on an idle worker; a worker that dies is replaced.
 
         The student of a worker that died keeps a row: a ``grader_error``
@@ -164,7 +166,7 @@ class WorkerPool:
             worker = Worker(self.warm)
         graded = None
         try:
-            graded = worker.grade(submission, limits, visibility)
+            graded = worker.grade(submission, limits, visibility, secret)
         finally:
             if not worker.alive or graded is None:
                 worker.close()
@@ -211,10 +213,10 @@ def serve(warm: bool) -> None:
     try:
         while True:
             try:
-                submission, limits, visibility = pickle.load(requests)
+                submission, limits, visibility, secret = pickle.load(requests)
             except (EOFError, pickle.UnpicklingError):
                 return  # the batch is done, or gone
-            graded = grade(submission, limits, visibility, runner)
+            graded = grade(submission, limits, visibility, runner, secret=secret)
             try:
                 pickle.dump(graded, replies)
                 replies.flush()

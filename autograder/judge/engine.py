@@ -88,14 +88,16 @@ def _canonical_source(name: str) -> str:
 
 def grade_source(student: str, source: bytes, limits: Limits | None = None,
                  tests: tuple[Test, ...] | None = None,
-                 runner: Runner = run_request) -> SubmissionResult:
+                 runner: Runner = run_request, seed: int | None = None) -> SubmissionResult:
     """Grade the bytes of a ``P1_astar.py``; never raises for what the file does.
 
     ``runner(source, request, limits) -> RunOutcome`` runs the probe: a fresh
-    interpreter per run by default, or a warm server pool's ``run``.
+    interpreter per run by default, or a warm server pool's ``run``. ``seed``
+    places the hidden worlds (``judge/placement.py``); None keeps them where
+    the rubric defines them.
     """
     limits = limits or Limits()
-    tests = tests or all_tests()
+    tests = tests or all_tests(seed)
     outcomes: dict[str, RunOutcome] = {}
     for group in GROUPS:
         cases = cases_of(tests, group)

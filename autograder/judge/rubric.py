@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 from .verdict import Verdict
 
@@ -77,12 +78,19 @@ class Test:
     hidden: bool = True
 
 
-def all_tests() -> tuple[Test, ...]:
-    """Every test of the rubric, grouped by stub in the order of GROUPS."""
-    from .checks import distance, integration, is_free, neighbors, solve
+@lru_cache(maxsize=16)
+def all_tests(seed: int | None = None) -> tuple[Test, ...]:
+    """Every test of the rubric, grouped by stub in the order of GROUPS.
 
-    return (*is_free.TESTS, *distance.TESTS, *neighbors.TESTS, *solve.TESTS,
-            *integration.TESTS)
+    ``seed`` places the hidden worlds (``worlds.hidden_worlds``); None keeps
+    them where ``judge/worlds.py`` defines them.
+    """
+    from .checks import distance, integration, is_free, neighbors, solve
+    from .worlds import hidden_worlds
+
+    w = hidden_worlds(seed)
+    return tuple(test for module in (is_free, distance, neighbors, solve, integration)
+                 for test in module.tests(w))
 
 
 def cases_of(tests, group: str) -> list[Case]:

@@ -8,7 +8,12 @@ so no random stream decides a grade.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+from functools import lru_cache
+
 from autograder.world import RectWorld
+
+from .placement import shifted, shifts
 
 # is_free: a non-square world, so a margin taken from the wrong axis shows
 # (x margin 0.1, y margin 0.08).
@@ -84,12 +89,16 @@ OPTIMAL = {
                    ((3.08, 1.92), (4.74, 3.56))),
         start=(0.5, 0.5), goal=(4.5, 4.3), resolution=0.25,
     ),
-    0.1: RectWorld(
-        "cluttered_res_0.1", width=3, height=3,
+    # The finest world: 1/8, not 0.1, so that every grid state, and so every
+    # cost a search adds up, is exact in binary wherever the world is put
+    # (judge/placement.py); at 0.1 a shift changes the last bits of the costs
+    # and with them how a search breaks its ties.
+    0.125: RectWorld(
+        "cluttered_res_0.125", width=3, height=3,
         obstacles=(((0.84, 1.38), (1.4, 2.14)), ((1.23, 0.21), (1.78, 1.21)),
                    ((2.08, 1.35), (2.9, 1.98)), ((0.91, 0.22), (1.43, 1.12)),
                    ((2.44, 0.01), (3.1, 0.56)), ((1.4, 1.85), (2.18, 2.42))),
-        start=(0.33, 0.47), goal=(2.5, 2.3), resolution=0.1,
+        start=(0.375, 0.5), goal=(2.5, 2.25), resolution=0.125,
     ),
 }
 
@@ -120,16 +129,61 @@ START_IS_GOAL = RectWorld(
 
 # Seen by the efficiency test: the open cluttered world at resolution 0.25.
 EFFICIENCY = OPTIMAL[0.25]
+# The same obstacles with the grid anchored elsewhere (still on quarters, so
+# exact wherever the world is put).
 INTEGRATION_CLUTTERED = RectWorld(
     "integration_cluttered", width=5, height=5,
     obstacles=OPTIMAL[0.25].obstacles,
-    start=(0.6, 0.35), goal=(4.4, 4.45), resolution=0.25,
+    start=(0.625, 0.375), goal=(4.375, 4.5), resolution=0.25,
 )
 
 
+HIDDEN = (FREE_CHECKS, *OWN_ENDS, NEIGHBOR_CHECKS, FINE_GRID, HW2_SIMPLE, REPLAY_8,
+          *OPTIMAL.values(), WALLED_OFF, GOAL_IN_OBSTACLE, GOAL_OUT_OF_BOUNDS, START_IS_GOAL,
+          INTEGRATION_CLUTTERED)
+
+
 def by_name(name: str) -> RectWorld | None:
-    """The rubric world called ``name`` (for pictures), or None."""
-    worlds = [FREE_CHECKS, NEIGHBOR_CHECKS, FINE_GRID, HW2_SIMPLE, REPLAY_8, *OPTIMAL.values(),
-              WALLED_OFF, GOAL_IN_OBSTACLE, GOAL_OUT_OF_BOUNDS, START_IS_GOAL,
-              INTEGRATION_CLUTTERED]
-    return next((w for w in worlds if w.name == name), None)
+    """The rubric world called ``name``, where the rubric defines it (for pictures)."""
+    return next((w for w in HIDDEN if w.name == name), None)
+
+
+@dataclass(frozen=True)
+class Worlds:
+    """The hidden worlds of one submission: each rubric world, shifted.
+
+    ``seed=None`` leaves every world where this module defines it. The
+    lesson's toy worlds are public and never move (``judge/lesson.py``).
+    """
+
+    seed: int | None
+    shift: dict[str, tuple[int, int]] = field(default_factory=dict, compare=False)
+
+    def __getitem__(self, world: RectWorld) -> RectWorld:
+        """Where ``world`` (a constant of this module) lies for this submission."""
+        return _moved(world, self.shift.get(world.name, (0, 0)))
+
+    def move(self, world: RectWorld, point) -> tuple[float, float]:
+        """A point given in ``world``'s own frame, in this submission's frame."""
+        dx, dy = self.shift.get(world.name, (0, 0))
+        return (point[0] + dx, point[1] + dy)
+
+
+@lru_cache(maxsize=256)
+def _moved(world: RectWorld, shift: tuple[int, int]) -> RectWorld:
+    return world if shift == (0, 0) else shifted(world, shift)
+
+
+def hidden_worlds(seed: int | None = None) -> Worlds:
+    """The hidden worlds of a submission whose seed is ``seed`` (see placement.py)."""
+    if seed is None:
+        return Worlds(None)
+    return Worlds(seed, shifts(seed, [w.name for w in HIDDEN]))
+
+
+def shift_of(world: RectWorld) -> tuple[float, float]:
+    """How far ``world`` lies from the rubric world of its name (for pictures)."""
+    base = by_name(world.name)
+    if base is None:
+        return (0.0, 0.0)
+    return (world.lo[0] - base.lo[0], world.lo[1] - base.lo[1])

@@ -48,7 +48,7 @@ RUBRIC: dict[str, int] = {
     "solve.optimal_res_1": 2,
     "solve.optimal_res_0.5": 2,
     "solve.optimal_res_0.25": 2,
-    "solve.optimal_res_0.1": 2,
+    "solve.optimal_res_0.125": 2,
     "solve.path_order": 3,
     "solve.unreachable_goal": 4,
     "solve.goal_blocked": 2,
@@ -124,7 +124,7 @@ def expected_score(variant: Variant) -> int:
 ALL = frozenset(RUBRIC)
 INTEGRATION = tests_of("integration")
 OPTIMAL = fails("solve.optimal_res_1", "solve.optimal_res_0.5",
-                "solve.optimal_res_0.25", "solve.optimal_res_0.1")
+                "solve.optimal_res_0.25", "solve.optimal_res_0.125")
 
 
 def _regions() -> dict[str, str]:
@@ -318,9 +318,10 @@ VARIANTS: dict[str, Variant] = {
         kind="bug",
         misconception="margin_ignored",
         patches=(("        return self.occupancy.is_free(x)\n", _own_rect_test("0")),),
-        # Reconciled with the grader: the cluttered world's optimal path for this
-        # is_free runs through a margin band, a step the judge's grid forbids.
-        fails=fails("is_free.margin_band", "integration.cluttered"),
+        # Reconciled with the grader: with the cluttered world's grid anchored at
+        # (0.625, 0.375) no optimal step crosses a margin band (anchored at
+        # (0.6, 0.35), as before, one did).
+        fails=fails("is_free.margin_band"),
         unsure=fails("integration.cluttered"),
     ),
     # Own rectangle test with .05 for .01 (0.5 in x, 0.4 in y on the 10x8
@@ -515,7 +516,8 @@ VARIANTS: dict[str, Variant] = {
     # replay_8connected: f != g + Euclidean -> fails.
     # heuristic_admissible: f - g = Manhattan > h* off the axes (2 > sqrt 2 one
     #   diagonal from the goal), not consistent -> fails.
-    # optimal_res_*: HW2 simple optimal at 1, non-optimal at 0.5, 0.25, 0.1.
+    # optimal_res_*: HW2 simple optimal at 1, non-optimal at 0.5, 0.25, 0.1
+    #   (the finest rubric world is now at 0.125).
     # efficiency: closed set, fewer expansions -> passes. hw2_simple at res
     #   1: optimal (checked). cluttered: 1 of 22 non-optimal -> pass.
     "manhattan_heuristic": Variant(
@@ -594,7 +596,7 @@ VARIANTS: dict[str, Variant] = {
         # 0.25 worlds and a detour in the resolution-1 and 0.1 ones.
         fails=fails("solve.trace_dijkstra_5node", "solve.trace_astar_4x4",
                     "solve.replay_8connected", "solve.heuristic_admissible",
-                    "solve.optimal_res_1", "solve.optimal_res_0.1"),
+                    "solve.optimal_res_1", "solve.optimal_res_0.125"),
         unsure=OPTIMAL | fails("integration.cluttered"),
     ),
     # f = g + 2h. trace_dijkstra_5node: h = 0 -> passes (checked). The 4x4
@@ -610,7 +612,7 @@ VARIANTS: dict[str, Variant] = {
                   "                self.est_cost_through[x_neigh] = "
                   "tentative_cost + 2 * self.distance(x_neigh, self.x_goal)\n"),),
         fails=fails("solve.trace_astar_4x4", "solve.replay_8connected",
-                    "solve.heuristic_admissible", "solve.optimal_res_0.1"),
+                    "solve.heuristic_admissible", "solve.optimal_res_0.125"),
         unsure=OPTIMAL | fails("integration.cluttered"),
     ),
     # Never closes states: an expanded state not in the open set is re-added
@@ -649,7 +651,7 @@ VARIANTS: dict[str, Variant] = {
         # Reconciled with the grader: the dearer overwrite changes the path in the
         # resolution-1 and 0.1 worlds, not in the 0.5 and 0.25 ones.
         fails=fails("solve.replay_8connected", "solve.optimal_res_1",
-                    "solve.optimal_res_0.1"),
+                    "solve.optimal_res_0.125"),
         unsure=OPTIMAL | fails("integration.cluttered"),
     ),
     # On improvement g and f change, came_from keeps the first parent.
@@ -672,7 +674,7 @@ VARIANTS: dict[str, Variant] = {
         # Reconciled with the grader: stale parents change the path in the
         # resolution-1 and 0.1 worlds, not in the 0.5 and 0.25 ones.
         fails=fails("solve.trace_dijkstra_5node", "solve.replay_8connected",
-                    "solve.optimal_res_1", "solve.optimal_res_0.1"),
+                    "solve.optimal_res_1", "solve.optimal_res_0.125"),
         unsure=OPTIMAL | fails("integration.cluttered"),
     ),
     # On improvement g and parent change, f keeps its first value.

@@ -12,7 +12,7 @@ from ..misconceptions import name as name_misconception
 from ..problems import rect_spec
 from ..rubric import Case, Test
 from ..verdict import failed, passed
-from ..worlds import FREE_CHECKS
+from ..worlds import FREE_CHECKS, Worlds
 from .common import fmt_state, fmt_value, listing, not_run, raised_message
 
 GROUP = "distance"
@@ -30,10 +30,16 @@ FIXED_PAIRS = (
 EQUAL_STATES = ((0, 0), (3, 4), (0.33, 0.47), (-2.5, 7.25))
 
 
-def _case(name: str, pairs) -> Case:
+def _case(w: Worlds, name: str, pairs) -> Case:
     return Case(f"distance.{name}.case", GROUP, {
-        "kind": "call", "method": "distance", "world": rect_spec(FREE_CHECKS),
+        "kind": "call", "method": "distance", "world": rect_spec(w[FREE_CHECKS]),
         "calls": [[list(a), list(b)] for a, b in pairs]})
+
+
+def _moved_pairs(w: Worlds, pairs):
+    """``pairs`` (with or without expected lengths) where ``w`` puts FREE_CHECKS."""
+    return tuple((w.move(FREE_CHECKS, a), w.move(FREE_CHECKS, b), *rest)
+                 for a, b, *rest in pairs)
 
 
 def _values(observation, pairs) -> tuple[list, list[str]]:
@@ -56,15 +62,15 @@ def _close(a: float, b: float) -> bool:
     return abs(a - b) <= TOLERANCE * max(1.0, abs(b))
 
 
-def _check_fixed(observations):
+def _check_fixed(fixed, observations):
     observation = observations[0]
     blocked = not_run(observation, "distance")
     if blocked:
         return blocked
-    pairs = [(a, b) for a, b, _ in FIXED_PAIRS]
+    pairs = [(a, b) for a, b, _ in fixed]
     values, problems = _values(observation, pairs)
     wrong = []
-    for (a, b, expected), value in zip(FIXED_PAIRS, values, strict=True):
+    for (a, b, expected), value in zip(fixed, values, strict=True):
         if value is not None and not _close(value, expected):
             wrong.append({"a": list(a), "b": list(b), "value": value, "expected": expected})
             problems.append(f"`distance({fmt_state(a)}, {fmt_state(b)})` returned "
@@ -98,13 +104,13 @@ def _length_form(values: list) -> dict | None:
     return None
 
 
-def _check_symmetric(observations):
+def _check_symmetric(fixed, observations):
     forward, backward = observations
     for observation in observations:
         blocked = not_run(observation, "distance")
         if blocked:
             return blocked
-    pairs = [(a, b) for a, b, _ in FIXED_PAIRS]
+    pairs = [(a, b) for a, b, _ in fixed]
     there, problems = _values(forward, pairs)
     back, more = _values(backward, [(b, a) for a, b in pairs])
     problems += more
@@ -117,12 +123,12 @@ def _check_symmetric(observations):
     return passed("Symmetric on all pairs.")
 
 
-def _check_zero(observations):
+def _check_zero(equal, observations):
     observation = observations[0]
     blocked = not_run(observation, "distance")
     if blocked:
         return blocked
-    pairs = [(x, x) for x in EQUAL_STATES]
+    pairs = [(x, x) for x in equal]
     values, problems = _values(observation, pairs)
     for (a, _), value in zip(pairs, values, strict=True):
         if value is not None and value != 0:
@@ -132,14 +138,19 @@ def _check_zero(observations):
     return passed("Zero between equal states.")
 
 
-_FORWARD = _case("fixed_pairs", [(a, b) for a, b, _ in FIXED_PAIRS])
-_BACKWARD = _case("reversed_pairs", [(b, a) for a, b, _ in FIXED_PAIRS])
-
-TESTS = (
-    Test("distance.fixed_pairs", GROUP, 4, (_FORWARD,), _check_fixed,
-         "Euclidean length on fixed pairs, integer, diagonal and non-integer."),
-    Test("distance.symmetric", GROUP, 3, (_FORWARD, _BACKWARD), _check_symmetric,
-         "distance(a, b) == distance(b, a)."),
-    Test("distance.zero_for_equal", GROUP, 3, (_case("zero", [(x, x) for x in EQUAL_STATES]),),
-         _check_zero, "distance(x, x) == 0."),
-)
+def tests(w: Worlds) -> tuple[Test, ...]:
+    """The tests of distance, with the pairs where ``w`` puts them."""
+    fixed = _moved_pairs(w, FIXED_PAIRS)
+    equal = tuple(w.move(FREE_CHECKS, x) for x in EQUAL_STATES)
+    forward = _case(w, "fixed_pairs", [(a, b) for a, b, _ in fixed])
+    backward = _case(w, "reversed_pairs", [(b, a) for a, b, _ in fixed])
+    return (
+        Test("distance.fixed_pairs", GROUP, 4, (forward,),
+             lambda observations: _check_fixed(fixed, observations),
+             "Euclidean length on fixed pairs, integer, diagonal and non-integer."),
+        Test("distance.symmetric", GROUP, 3, (forward, backward),
+             lambda observations: _check_symmetric(fixed, observations),
+             "distance(a, b) == distance(b, a)."),
+        Test("distance.zero_for_equal", GROUP, 3, (_case(w, "zero", [(x, x) for x in equal]),),
+             lambda observations: _check_zero(equal, observations), "distance(x, x) == 0."),
+    )

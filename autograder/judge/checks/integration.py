@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..rubric import Test
-from ..worlds import HW2_SIMPLE, INTEGRATION_CLUTTERED
+from ..worlds import HW2_SIMPLE, INTEGRATION_CLUTTERED, Worlds
 from .solve import judge_optimal, solve_case
 
 GROUP = "integration"
@@ -18,11 +18,13 @@ def _integration_test(name: str, world, summary: str) -> Test:
     return Test(f"integration.{name}", GROUP, 5, (case,), check, summary)
 
 
-TESTS = (
-    _integration_test("hw2_simple", HW2_SIMPLE,
-                      "All four of your stubs find the optimal path in the HW2 simple "
-                      "environment."),
-    _integration_test("cluttered", INTEGRATION_CLUTTERED,
-                      "All four of your stubs find the optimal path in a cluttered world at "
-                      "resolution 0.25."),
-)
+def tests(w: Worlds) -> tuple[Test, ...]:
+    """The integration tests, on the worlds where ``w`` puts them."""
+    return (
+        _integration_test("hw2_simple", w[HW2_SIMPLE],
+                          "All four of your stubs find the optimal path in the HW2 simple "
+                          "environment."),
+        _integration_test("cluttered", w[INTEGRATION_CLUTTERED],
+                          "All four of your stubs find the optimal path in a cluttered world "
+                          "at resolution 0.25."),
+    )

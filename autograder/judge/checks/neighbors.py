@@ -12,7 +12,7 @@ from ..misconceptions import name as name_misconception
 from ..problems import rect_spec
 from ..rubric import Case, Test
 from ..verdict import failed, passed
-from ..worlds import FINE_GRID, NEIGHBOR_CHECKS
+from ..worlds import FINE_GRID, NEIGHBOR_CHECKS, Worlds
 from .common import fmt_state, listing, not_run, raised_message
 
 GROUP = "get_neighbors"
@@ -206,27 +206,35 @@ def _check_tuples(observations):
     return passed("Every answer is a list of tuples.")
 
 
-FINE_STATES = tuple(_grid_state(FINE_GRID, i, j) for i, j in ((7, 3), (13, 9), (21, 2), (4, 17)))
-
+FINE_INDICES = ((7, 3), (13, 9), (21, 2), (4, 17))
 OPEN_SPACE = ((1, 1), (4, 1), (1, 4))
 
-TESTS = (
-    _neighbor_test("open_space", 5, NEIGHBOR_CHECKS, OPEN_SPACE,
-                   "In open space a state has exactly its 8 neighbours.", _all_eight,
-                   _four_connected),
-    _neighbor_test("obstacles_excluded", 4, NEIGHBOR_CHECKS, ((2, 3), (5, 4), (2, 2)),
-                   "Next to an obstacle only the free neighbours are returned.", _no_unfree,
-                   _unfree),
-    _neighbor_test("bounds_excluded", 4, NEIGHBOR_CHECKS, ((0, 0), (6, 6), (0, 3), (3, 6)),
-                   "At the edges of the state space no neighbour lies outside it.", _in_bounds,
-                   _unfree),
-    _neighbor_test("snapped_fine_grid", 3, FINE_GRID, FINE_STATES,
-                   "At resolution 0.1 with the grid anchored at (0.33, 0.47), every neighbour "
-                   "is exactly a grid state.", _snapped, _drift),
-    _neighbor_test("no_self_no_duplicates", 2, NEIGHBOR_CHECKS, ((1, 1), (2, 3), (0, 0)),
-                   "A state is never its own neighbour and no neighbour is listed twice.",
-                   _no_self_no_duplicates, _itself),
-    Test("get_neighbors.returns_tuples", GROUP, 2,
-         (_case("open_space", NEIGHBOR_CHECKS, OPEN_SPACE),), _check_tuples,
-         "get_neighbors returns a list of tuples, as the handout asks."),
-)
+
+def tests(w: Worlds) -> tuple[Test, ...]:
+    """The tests of get_neighbors, with the worlds where ``w`` puts them."""
+    grid, fine = w[NEIGHBOR_CHECKS], w[FINE_GRID]
+
+    def at(*states):
+        return tuple(w.move(NEIGHBOR_CHECKS, x) for x in states)
+
+    fine_states = tuple(_grid_state(fine, i, j) for i, j in FINE_INDICES)
+    return (
+        _neighbor_test("open_space", 5, grid, at(*OPEN_SPACE),
+                       "In open space a state has exactly its 8 neighbours.", _all_eight,
+                       _four_connected),
+        _neighbor_test("obstacles_excluded", 4, grid, at((2, 3), (5, 4), (2, 2)),
+                       "Next to an obstacle only the free neighbours are returned.",
+                       _no_unfree, _unfree),
+        _neighbor_test("bounds_excluded", 4, grid, at((0, 0), (6, 6), (0, 3), (3, 6)),
+                       "At the edges of the state space no neighbour lies outside it.",
+                       _in_bounds, _unfree),
+        _neighbor_test("snapped_fine_grid", 3, fine, fine_states,
+                       f"At resolution 0.1 with the grid anchored at {fmt_state(fine.start)}, "
+                       "every neighbour is exactly a grid state.", _snapped, _drift),
+        _neighbor_test("no_self_no_duplicates", 2, grid, at((1, 1), (2, 3), (0, 0)),
+                       "A state is never its own neighbour and no neighbour is listed twice.",
+                       _no_self_no_duplicates, _itself),
+        Test("get_neighbors.returns_tuples", GROUP, 2,
+             (_case("open_space", grid, at(*OPEN_SPACE)),), _check_tuples,
+             "get_neighbors returns a list of tuples, as the handout asks."),
+    )

@@ -9,7 +9,7 @@ run and names the first step that is not.
 from __future__ import annotations
 
 from collections import Counter
-from functools import cache
+from functools import lru_cache, partial
 
 from .. import lesson, tables
 from ..misconceptions import name as name_misconception
@@ -26,6 +26,8 @@ from ..worlds import (
     REPLAY_8,
     START_IS_GOAL,
     WALLED_OFF,
+    Worlds,
+    shift_of,
 )
 from .common import fmt_state, not_started
 from .diagnose_solve import from_form, from_path, from_replay, from_slip
@@ -34,25 +36,25 @@ from .outcome import return_note, solve_blocked
 GROUP = "solve"
 
 
-@cache
+@lru_cache(maxsize=128)  # a batch's worlds differ per student: keep a few
 def optimal_cost(world) -> float | None:
     """The oracle's optimal cost of a rubric world (computed once per process)."""
     return problem_of(world).oracle.optimal_cost()
 
 
-@cache
+@lru_cache(maxsize=128)  # a batch's worlds differ per student: keep a few
 def cost_to_go(world) -> dict:
     """h* of every state of a rubric world (computed once per process)."""
     return problem_of(world).oracle.cost_to_go()
 
 
-@cache
+@lru_cache(maxsize=128)  # a batch's worlds differ per student: keep a few
 def cost_to_arrive(world) -> dict:
     """g* of every state of a rubric world (computed once per process)."""
     return problem_of(world).oracle.cost_to_arrive()
 
 
-@cache
+@lru_cache(maxsize=128)  # a batch's worlds differ per student: keep a few
 def problem_of(world) -> Problem:
     """The judge's problem for a rubric world (built once per process)."""
     if world is lesson.DIJKSTRA_WORLD:
@@ -130,9 +132,9 @@ def _joined(message: str, table: str) -> str:
     return f"{message}\n\n{table}" if table else message
 
 
-def _check_replay(observations):
+def _check_replay(world, observations):
     observation = observations[0]
-    failure, run = replayed(problem_of(REPLAY_8), observation, optimal_cost(REPLAY_8),
+    failure, run = replayed(problem_of(world), observation, optimal_cost(world),
                             "On an 8-connected world with a wall, your search departs from A*")
     if failure:
         return failure
@@ -140,7 +142,7 @@ def _check_replay(observations):
                   + return_note(observation), replay=run.kind, step=run.step)
 
 
-def _check_heuristic(observations):
+def _check_heuristic(world, observations):
     # The labels are judged even when solve() raised or ran out of expansions: a
     # search loop that never ends says nothing against its heuristic.
     observation = observations[0]
@@ -148,7 +150,7 @@ def _check_heuristic(observations):
     if blocked or not isinstance(observation.get("final"), dict):
         return blocked or solve_blocked(observation) or failed(
             "The probe sent no labels of this run.")
-    problem = problem_of(OPTIMAL[1.0])
+    problem = problem_of(world)
     g = {s: v for s, v in decode_labels(observation["final"].get("g")).items()
          if isinstance(v, float)}
     f = {s: v for s, v in decode_labels(observation["final"].get("f")).items()
@@ -159,7 +161,7 @@ def _check_heuristic(observations):
         return solve_blocked(observation) or failed(
             "No g and f labels were found after solve(): keep `cost_to_arrive` and "
             "`est_cost_through` up to date, the grader reads them.")
-    h_star = cost_to_go(OPTIMAL[1.0])
+    h_star = cost_to_go(world)
     h = {s: f[s] - g[s] for s in labelled}
     for s in labelled:
         true = h_star.get(s, float("inf"))
@@ -191,8 +193,8 @@ def _check_heuristic(observations):
 
 # -- optimal paths, failure, edge cases -------------------------------------------
 
-def _optimal_test(resolution: float) -> Test:
-    world = OPTIMAL[resolution]
+def _optimal_test(world) -> Test:
+    resolution = world.resolution
     case = solve_case(f"optimal_res_{resolution:g}", world)
 
     def check(observations):
@@ -214,7 +216,7 @@ def judge_optimal(observation: dict, world):
                       returned=observation.get("returned"))
     verdict = check_path(problem, observation.get("path"), optimal_cost(world))
     verdict.message += return_note(observation)
-    verdict.evidence.update(run_picture_facts(problem, observation))
+    verdict.evidence.update(run_picture_facts(problem, observation, world))
     if not verdict.passed:
         final = observation.get("final", {})
         verdict.naming(from_path(verdict.evidence) or from_form(
@@ -233,11 +235,12 @@ def _blame_neighbors(verdict, observation: dict):
     return verdict
 
 
-def run_picture_facts(problem: Problem, observation: dict) -> dict:
-    """What a picture of the run needs: the world, the path, the expanded states."""
+def run_picture_facts(problem: Problem, observation: dict, world) -> dict:
+    """What a picture of the run needs: the world and where it lay, the path, the expansions."""
     path = decode_path(observation.get("path"))
     expanded = [e["x"] for e in observation.get("expansions", []) if isinstance(e.get("x"), list)]
-    return {"world": problem.name, "path": None if isinstance(path, str) else
+    return {"world": problem.name, "shift": list(shift_of(world)),
+            "path": None if isinstance(path, str) else
             [list(s) for s in path], "expanded": expanded, "expansions": len(expanded)}
 
 
@@ -265,41 +268,41 @@ def _judge_no_path(observation: dict, what: str):
 WITNESSES = (OPTIMAL[1.0], OPTIMAL[0.5])
 
 
-def _witness_cases() -> tuple[Case, ...]:
-    return tuple(solve_case(f"optimal_res_{w.resolution:g}", w) for w in WITNESSES)
+def _witness_cases(witnesses) -> tuple[Case, ...]:
+    return tuple(solve_case(f"optimal_res_{w.resolution:g}", w) for w in witnesses)
 
 
-def finds_paths(observations: list[dict]) -> Verdict | None:
+def finds_paths(witnesses, observations: list[dict]) -> Verdict | None:
     """A failed verdict unless solve() found a valid path on some witness world."""
-    for observation, world in zip(observations, WITNESSES, strict=True):
+    for observation, world in zip(observations, witnesses, strict=True):
         raw = observation.get("path")
         if (observation.get("returned") is True and isinstance(raw, list) and len(raw) > 1
                 and check_path(problem_of(world), raw, None).passed):
             return None
     return failed(f"Returning False counts only for a solve() that also finds paths: on the "
-                  f"{len(WITNESSES)} worlds of this test where a path exists, yours found "
+                  f"{len(witnesses)} worlds of this test where a path exists, yours found "
                   "none, so this test earns nothing yet.", finds_no_path=True)
 
 
-def _check_unreachable(observations):
+def _check_unreachable(witnesses, observations):
     verdict = _judge_no_path(observations[0], "The goal is walled off")
-    return verdict or finds_paths(observations[1:]) or passed(
+    return verdict or finds_paths(witnesses, observations[1:]) or passed(
         "Returned False with path None on a walled-off goal.")
 
 
-def _check_goal_blocked(observations):
+def _check_goal_blocked(witnesses, observations):
     whats = ("The goal lies inside an obstacle", "The goal lies outside the bounds")
     for observation, what in zip(observations, whats, strict=False):
         verdict = _judge_no_path(observation, what)
         if verdict:
             return verdict
-    return finds_paths(observations[2:]) or passed(
+    return finds_paths(witnesses, observations[2:]) or passed(
         "Returned False for a goal inside an obstacle and one outside the bounds.")
 
 
-def _check_path_order(observations):
+def _check_path_order(witnesses, observations):
     judged = 0
-    for observation, world in zip(observations, WITNESSES, strict=True):
+    for observation, world in zip(observations, witnesses, strict=True):
         if solve_blocked(observation) or observation.get("returned") is not True:
             continue
         problem = problem_of(world)
@@ -318,17 +321,17 @@ def _check_path_order(observations):
                           "to x_goal.")
         judged += 1
     if not judged:
-        return failed(f"solve() returned no path on the {len(WITNESSES)} worlds this test "
+        return failed(f"solve() returned no path on the {len(witnesses)} worlds this test "
                       "reads, so the order of a path could not be judged.")
     return passed(f"The path runs from x_init to x_goal on all {judged} worlds.")
 
 
-def _check_start_is_goal(observations):
+def _check_start_is_goal(world, observations):
     observation = observations[0]
     blocked = solve_blocked(observation)
     if blocked:
         return blocked
-    problem = problem_of(START_IS_GOAL)
+    problem = problem_of(world)
     start = problem.start
     path = decode_path(observation.get("path"))
     route = path if isinstance(path, str) else route_of(problem, path)[0]
@@ -356,13 +359,13 @@ def expansions_seen(observation: dict, expanded: list) -> tuple[int, str]:
     return counts[best], f"{counts[best]} from its {best}"
 
 
-def _check_efficiency(observations):
+def _check_efficiency(world, observations):
     observation = observations[0]
     blocked = solve_blocked(observation)
     if blocked:
         return blocked
-    problem = problem_of(EFFICIENCY)
-    optimal = optimal_cost(EFFICIENCY)
+    problem = problem_of(world)
+    optimal = optimal_cost(world)
     reached = decode_labels(observation["final"].get("g")).get(problem.goal)
     # Few expansions are only worth points in a search that found the goal.
     if observation.get("returned") is not True or not isinstance(reached, float) or not close(
@@ -381,7 +384,7 @@ def _check_efficiency(observations):
                       "(Ch. 5).", reexpanded=len(repeated), expansions=len(expanded)).naming(
             name_misconception("no_closed_set", f"{len(repeated)} states were expanded "
                                "more than once."))
-    g_star = cost_to_arrive(EFFICIENCY)
+    g_star = cost_to_arrive(world)
     bound = sum(1 for v in g_star.values() if v <= optimal or close(v, optimal))
     counted, evidence = expansions_seen(observation, expanded)
     if counted > bound:
@@ -393,36 +396,47 @@ def _check_efficiency(observations):
                   expansions=len(expanded), bound=bound)
 
 
-TESTS = (
-    _trace_test("trace_dijkstra_5node", 5, lesson.DIJKSTRA_WORLD, tables.dijkstra_lesson_rows,
-                lesson.DIJKSTRA_COST, show_h=False,
-                summary="The lesson's 5-node graph with h = 0 (Ch. 3) is a legal Dijkstra run "
-                        "with path S-A-B-C-G of cost 8."),
-    _trace_test("trace_astar_4x4", 5, lesson.ASTAR_WORLD, tables.astar_lesson_rows,
-                lesson.ASTAR_COST, show_h=True,
-                summary="The lesson's 4x4 grid, 4-connected with Manhattan h (Ch. 5), is a "
-                        "legal A* run with a path of cost 6."),
-    Test("solve.replay_8connected", GROUP, 8, (solve_case("replay_8connected", REPLAY_8,
-                                                          record="full"),),
-         _check_replay, "On a small 8-connected world every pop has the lowest f and every "
-                        "g, f and parent label is right after every step."),
-    Test("solve.heuristic_admissible", GROUP, 4, (solve_case("optimal_res_1", OPTIMAL[1.0]),),
-         _check_heuristic, "The heuristic read from the labels (h = f - g) is admissible and "
-                           "consistent."),
-    *(_optimal_test(res) for res in (1.0, 0.5, 0.25, 0.1)),
-    Test("solve.path_order", GROUP, 3, _witness_cases(), _check_path_order,
-         "`path` runs from x_init to x_goal, both included."),
-    Test("solve.unreachable_goal", GROUP, 4, (solve_case("walled_off", WALLED_OFF),
-                                              *_witness_cases()),
-         _check_unreachable, "A walled-off goal: returns False, path stays None, no "
-                             "exception, within the time budget."),
-    Test("solve.goal_blocked", GROUP, 2, (solve_case("goal_in_obstacle", GOAL_IN_OBSTACLE),
-                                          solve_case("goal_out_of_bounds", GOAL_OUT_OF_BOUNDS),
-                                          *_witness_cases()),
-         _check_goal_blocked, "A goal inside an obstacle or outside the bounds: returns False."),
-    Test("solve.start_is_goal", GROUP, 2, (solve_case("start_is_goal", START_IS_GOAL),),
-         _check_start_is_goal, "x_init == x_goal gives True and path [x_init]."),
-    Test("solve.efficiency", GROUP, 4, (solve_case("optimal_res_0.25", EFFICIENCY),),
-         _check_efficiency, "No more expansions than Dijkstra's bound, no state expanded "
-                            "twice."),
-)
+def tests(w: Worlds) -> tuple[Test, ...]:
+    """The tests of solve, with the worlds where ``w`` puts them (the lesson's stay put)."""
+    witnesses = tuple(w[world] for world in WITNESSES)
+    replay_world, heuristic_world = w[REPLAY_8], w[OPTIMAL[1.0]]
+    return (
+        _trace_test("trace_dijkstra_5node", 5, lesson.DIJKSTRA_WORLD,
+                    tables.dijkstra_lesson_rows, lesson.DIJKSTRA_COST, show_h=False,
+                    summary="The lesson's 5-node graph with h = 0 (Ch. 3) is a legal Dijkstra "
+                            "run with path S-A-B-C-G of cost 8."),
+        _trace_test("trace_astar_4x4", 5, lesson.ASTAR_WORLD, tables.astar_lesson_rows,
+                    lesson.ASTAR_COST, show_h=True,
+                    summary="The lesson's 4x4 grid, 4-connected with Manhattan h (Ch. 5), is a "
+                            "legal A* run with a path of cost 6."),
+        Test("solve.replay_8connected", GROUP, 8,
+             (solve_case("replay_8connected", replay_world, record="full"),),
+             partial(_check_replay, replay_world),
+             "On a small 8-connected world every pop has the lowest f and every g, f and "
+             "parent label is right after every step."),
+        Test("solve.heuristic_admissible", GROUP, 4,
+             (solve_case("optimal_res_1", heuristic_world),),
+             partial(_check_heuristic, heuristic_world),
+             "The heuristic read from the labels (h = f - g) is admissible and consistent."),
+        *(_optimal_test(w[OPTIMAL[res]]) for res in (1.0, 0.5, 0.25, 0.125)),
+        Test("solve.path_order", GROUP, 3, _witness_cases(witnesses),
+             partial(_check_path_order, witnesses),
+             "`path` runs from x_init to x_goal, both included."),
+        Test("solve.unreachable_goal", GROUP, 4,
+             (solve_case("walled_off", w[WALLED_OFF]), *_witness_cases(witnesses)),
+             partial(_check_unreachable, witnesses),
+             "A walled-off goal: returns False, path stays None, no exception, within the "
+             "time budget."),
+        Test("solve.goal_blocked", GROUP, 2,
+             (solve_case("goal_in_obstacle", w[GOAL_IN_OBSTACLE]),
+              solve_case("goal_out_of_bounds", w[GOAL_OUT_OF_BOUNDS]),
+              *_witness_cases(witnesses)),
+             partial(_check_goal_blocked, witnesses),
+             "A goal inside an obstacle or outside the bounds: returns False."),
+        Test("solve.start_is_goal", GROUP, 2, (solve_case("start_is_goal", w[START_IS_GOAL]),),
+             partial(_check_start_is_goal, w[START_IS_GOAL]),
+             "x_init == x_goal gives True and path [x_init]."),
+        Test("solve.efficiency", GROUP, 4, (solve_case("optimal_res_0.25", w[EFFICIENCY]),),
+             partial(_check_efficiency, w[EFFICIENCY]),
+             "No more expansions than Dijkstra's bound, no state expanded twice."),
+    )
