@@ -114,3 +114,22 @@ def test_setup_sh_installs_the_wheel_offline(bundle, tmp_path):
     results = run_autograder(bundle, root, python=str(python))
     check_schema(results)
     assert results["score"] == 100
+
+
+def test_a_bundle_with_the_course_secret_grades_each_file_on_its_own_worlds(tmp_path):
+    source = tmp_path / "source"
+    names = build_bundle(tmp_path / "autograder.zip", secret=b"course secret")
+    assert "course-secret" in names
+    with zipfile.ZipFile(tmp_path / "autograder.zip") as archive:
+        assert archive.getinfo("course-secret").external_attr >> 16 & 0o777 == 0o600
+        archive.extractall(source)
+    for script in ("run_autograder", "setup.sh"):
+        (source / script).chmod(0o755)
+    skeleton = (REFERENCE.parents[1] / "assignment" / "P1_astar.py").read_bytes()
+    seeded = run_autograder(source, fake_autograder(tmp_path / "a", {"P1_astar.py": skeleton}))
+    (source / "course-secret").unlink()
+    fixed = run_autograder(source, fake_autograder(tmp_path / "b", {"P1_astar.py": skeleton}))
+    inside = [t["output"] for t in fixed["tests"] if t["name"] == "is_free.inside"][0]
+    moved = [t["output"] for t in seeded["tests"] if t["name"] == "is_free.inside"][0]
+    assert "`is_free((1, 1))`" in inside and "`is_free((1, 1))`" not in moved
+    assert seeded["score"] == fixed["score"] == 0

@@ -6,6 +6,7 @@ its root)::
     setup.sh                        installs the wheel (and wheels/, if any)
     run_autograder                  grades /autograder/submission
     astar_kit-<version>-py3-none-any.whl   the engine, the rubric and its hidden cases
+    course-secret                   optional: places each submission's hidden worlds
     wheels/*.whl                    optional: dependency wheels for an offline install
 """
 
@@ -24,7 +25,8 @@ from .wheel import DATE, build_wheel, wheel_name
 SCRIPTS = ("setup.sh", "run_autograder")
 
 
-def build_bundle(out: Path, wheelhouse: Path | None = None) -> list[str]:
+def build_bundle(out: Path, wheelhouse: Path | None = None,
+                 secret: bytes | None = None) -> list[str]:
     """Write the autograder zip to ``out``; return the names it holds.
 
     Parameters
@@ -34,11 +36,17 @@ def build_bundle(out: Path, wheelhouse: Path | None = None) -> list[str]:
     wheelhouse : Path, optional
         A folder of dependency wheels (``pip download astar-kit-deps -d DIR``)
         to ship under ``wheels/``, so that setup.sh installs offline.
+    secret : bytes, optional
+        The course secret (``judge/placement.py``): with it, every submission
+        is graded on hidden worlds of its own, as ``astar-kit grade`` does.
+        The bundle stays private to the course staff, and no result shows it.
     """
     with tempfile.TemporaryDirectory() as scratch:
         wheel = build_wheel(Path(scratch))
         members = [(name, render(name).encode(), 0o755) for name in SCRIPTS]
         members.append((wheel.name, wheel.read_bytes(), 0o644))
+        if secret is not None:
+            members.append(("course-secret", secret + b"\n", 0o600))
         for dependency in sorted(wheelhouse.glob("*.whl")) if wheelhouse else ():
             members.append((f"wheels/{dependency.name}", dependency.read_bytes(), 0o644))
     out.parent.mkdir(parents=True, exist_ok=True)

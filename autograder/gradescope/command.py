@@ -15,17 +15,26 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "installs without PyPI (make it with: pip download numpy "
                              "matplotlib networkx jinja2 tqdm -d DIR --only-binary=:all: "
                              "--python-version 3.10 --platform manylinux2014_x86_64)")
+    parser.add_argument("--secret", type=Path, metavar="FILE",
+                        help="the course secret to ship, so that each submission gets hidden "
+                             "worlds of its own (default: the one astar-kit grade uses)")
+    parser.add_argument("--fixed-worlds", action="store_true",
+                        help="ship no secret: grade every submission on the rubric's worlds")
 
 
 def run(args: argparse.Namespace) -> int:
+    from autograder.judge.placement import course_secret
+
     from .bundle import build_bundle
 
     if args.wheelhouse is not None and not args.wheelhouse.is_dir():
         print(f"astar-kit gradescope-bundle: {args.wheelhouse}: no such folder",
               file=sys.stderr)
         return 2
-    names = build_bundle(args.out, args.wheelhouse)
+    secret = None if args.fixed_worlds else course_secret(args.secret)
+    names = build_bundle(args.out, args.wheelhouse, secret)
     print(f"wrote {args.out}: {', '.join(n for n in names if not n.startswith('wheels/'))}"
+          + (" (keep it private: it holds the course secret)" if secret else "")
           + (f" and {sum(n.startswith('wheels/') for n in names)} dependency wheels"
              if args.wheelhouse else ""))
     print("upload it as the autograder of a Gradescope programming assignment "

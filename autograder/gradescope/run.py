@@ -40,12 +40,22 @@ def grade_folder(folder: Path) -> dict:
         submission = Submission("submission", None, str(folder),
                                 f"there is no submission folder {folder}")
     with ServerPool(1) as servers:
-        record = grade_one(submission, Limits(), servers.run)
+        record = grade_one(submission, Limits(), servers.run, bundled_secret())
     results = gradescope_results(record)
     if record.get("note"):
         results["output"] = f"{results['output']}\n\n({record['note']})"
     results["execution_time"] = record["seconds"]
     return results
+
+
+def bundled_secret() -> bytes | None:
+    """The course secret shipped in the bundle (never made here: it must not change)."""
+    from autograder.judge.placement import SECRET_ENV
+
+    path = os.environ.get(SECRET_ENV)
+    if not path or not Path(path).is_file():
+        return None
+    return Path(path).read_bytes().strip()
 
 
 def failure_results(error: BaseException) -> dict:
