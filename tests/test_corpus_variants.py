@@ -268,7 +268,8 @@ def test_every_variant_is_described_consistently():
 
 @pytest.mark.parametrize("name", sorted(n for n, v in VARIANTS.items() if v.patches))
 def test_patches_apply_exactly_once(name):
-    text = REFERENCE.read_text()
+    source = VARIANTS[name].source
+    text = (FILES / source if source else REFERENCE).read_text()
     patched = apply_patches(text, VARIANTS[name].patches, name)
     assert patched != text
 

@@ -30,9 +30,8 @@ def apply_patches(text: str, patches: Iterable[tuple[str, str]], name: str = "")
 def source_of(name: str) -> str:
     """The P1_astar.py text of variant ``name``."""
     variant = VARIANTS[name]
-    if variant.source is not None:
-        return (FILES / variant.source).read_text()
-    return apply_patches(REFERENCE.read_text(), variant.patches, name)
+    base = FILES / variant.source if variant.source is not None else REFERENCE
+    return apply_patches(base.read_text(), variant.patches, name)
 
 
 def materialize(dest: Path, names: Iterable[str] | None = None) -> dict[str, Path]:

@@ -67,8 +67,9 @@ class Variant:
     """One sample submission.
 
     description: the bug (or the difference) as a student would make it.
-    patches: exact (old, new) replacements applied in order to the reference;
-        each ``old`` must occur exactly once in the text at that point.
+    patches: exact (old, new) replacements applied in order to the reference
+        (or to ``source``); each ``old`` must occur exactly once in the text at
+        that point.
     kind: 'bug' | 'correct' | 'broken'.
     misconception: a short id of the misconception, or None.
     fails: the predicted set of rubric tests the submission fails.
@@ -90,8 +91,8 @@ class Variant:
     def __post_init__(self):
         if self.kind not in KINDS:
             raise ValueError(f"unknown kind {self.kind!r}")
-        if (self.source is None) == (not self.patches):
-            raise ValueError("a variant has either patches or a source file, not both")
+        if self.source is None and not self.patches:
+            raise ValueError("a variant has patches, a source file, or both")
         unknown = (self.fails | self.unsure) - RUBRIC.keys()
         if unknown:
             raise ValueError(f"unknown rubric tests {sorted(unknown)}")
@@ -165,6 +166,15 @@ _CLOSED_SKIP = ("                if x_neigh in self.closed_set:\n"
                 "                    continue\n")
 _COMPARE = ("                elif tentative_cost >= self.cost_to_arrive[x_neigh]:\n"
             "                    continue\n")
+# No goal test on pop; once the open set is empty, the path if the goal was reached.
+_SEARCH_ON_AFTER_THE_GOAL = (
+    (_GOAL_TEST, ""),
+    ("        return False\n        ### END SOLUTION",
+     "        if self.x_goal in self.cost_to_arrive:\n"
+     "            self.path = self.reconstruct_path()\n"
+     "            return True\n"
+     "        return False\n        ### END SOLUTION"),
+)
 _OWN_RECT_TEST = """\
         if not all(lo <= c <= hi for c, lo, hi in zip(x, self.statespace_lo, self.statespace_hi)):
             return False
@@ -1025,12 +1035,7 @@ VARIANTS: dict[str, Variant] = {
         description="solve keeps expanding after it pops the goal, until the open set is empty.",
         kind="bug",
         misconception=None,
-        patches=((_GOAL_TEST, ""),
-                 ("        return False\n        ### END SOLUTION",
-                  "        if self.x_goal in self.cost_to_arrive:\n"
-                  "            self.path = self.reconstruct_path()\n"
-                  "            return True\n"
-                  "        return False\n        ### END SOLUTION")),
+        patches=_SEARCH_ON_AFTER_THE_GOAL,
         fails=fails("solve.trace_dijkstra_5node", "solve.trace_astar_4x4",
                     "solve.replay_8connected", "solve.efficiency"),
     ),
@@ -1051,11 +1056,7 @@ VARIANTS: dict[str, Variant] = {
                   "                                             x_current[1] + dy * self.resolution))\n"
                   "                          for dx, dy in steps]\n"
                   "            for x_neigh in [c for c in candidates if self.is_free(c)]:\n"),
-                 ("        return False\n        ### END SOLUTION",
-                  "        if self.x_goal in self.cost_to_arrive:\n"
-                  "            self.path = self.reconstruct_path()\n"
-                  "            return True\n"
-                  "        return False\n        ### END SOLUTION")),
+                 *_SEARCH_ON_AFTER_THE_GOAL[1:]),
         fails=fails("solve.trace_dijkstra_5node", "solve.trace_astar_4x4",
                     "solve.replay_8connected", "solve.efficiency"),
     ),
@@ -1069,7 +1070,18 @@ VARIANTS: dict[str, Variant] = {
                      "(self.directions) that get_neighbors uses."),
         kind="correct",
         misconception=None,
-        source="hw2_skeleton_own_attribute.py",
+        source="hw2_original_skeleton.py",
+        patches=(("        self.path = None        # the final path as a list of states\n",
+                  "        self.path = None        # the final path as a list of states\n"
+                  "        # the eight moves, kept for get_neighbors\n"
+                  "        r = self.resolution\n"
+                  "        self.directions = [(r, 0), (r, r), (0, r), (-r, r), (-r, 0), "
+                  "(-r, -r), (0, -r), (r, -r)]\n"),
+                 ("        r = self.resolution\n"
+                  "        moves = [(r, 0), (r, r), (0, r), (-r, r), (-r, 0), (-r, -r), "
+                  "(0, -r), (r, -r)]\n"
+                  "        for mx, my in moves:",
+                  "        for mx, my in self.directions:")),
         fails=frozenset(),
     ),
     # The constructor raises after it has set everything: nothing is lost,
