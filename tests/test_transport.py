@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from pathlib import Path
 
 from autograder.sandbox.limits import Limits
 from autograder.sandbox.pool import ProbeServer
@@ -92,3 +93,23 @@ def test_a_server_that_dies_halfway_through_an_outcome_crashes_the_run():
         assert outcome.observations == {}
     finally:
         server.close()
+
+
+def test_the_judge_keeps_no_observation_of_a_group_it_has_judged():
+    # An observation can be megabytes once decoded: each group's are dropped as
+    # soon as its tests are judged, not kept for the whole submission.
+    from autograder.judge.engine import grade_source
+    from autograder.judge.rubric import all_tests
+    from autograder.sandbox.pool import ServerPool
+
+    outcomes = []
+    source = (Path(__file__).resolve().parents[1] / "solutions" / "P1_astar.py").read_bytes()
+    with ServerPool(1) as pool:
+        def runner(src, request, limits):
+            outcomes.append(pool.run(src, request, limits))
+            assert outcomes[-1].observations  # the probe did answer
+            return outcomes[-1]
+
+        result = grade_source("ada", source, runner=runner)
+    assert result.total == sum(t.points for t in all_tests())
+    assert len(outcomes) == 5 and all(len(o.observations) == 0 for o in outcomes)

@@ -117,10 +117,16 @@ def _assemble(student: str, tests, outcomes: dict[str, RunOutcome]) -> Submissio
     load_error = next((o.load_error for o in outcomes.values() if o.load_error), None)
     gates = {group: constant_answer(group, outcome.observations.values())
              for group, outcome in outcomes.items() if group in CALL_GROUPS}
-    results = [_judge(test, outcomes.get(test.stub), load_error, gates.get(test.stub))
-               for test in tests]
+    notes = constructor_notes(outcomes)
+    last_of_group = {test.stub: test.name for test in tests}
+    results = []
+    for test in tests:
+        outcome = outcomes.get(test.stub)
+        results.append(_judge(test, outcome, load_error, gates.get(test.stub)))
+        if outcome is not None and last_of_group[test.stub] == test.name:
+            outcome.release()  # the group is judged: its observations are not kept
     status, message = _status(load_error, outcomes, results)
-    return SubmissionResult(student, status, message, results, constructor_notes(outcomes))
+    return SubmissionResult(student, status, message, results, notes)
 
 
 def constructor_notes(outcomes: dict[str, RunOutcome]) -> list[str]:

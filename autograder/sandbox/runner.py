@@ -95,6 +95,10 @@ class RunOutcome:
     output: str = ""
     layers: list[str] | None = None
 
+    def release(self) -> None:
+        """Forget the observations once judged (the failures and the rest stay)."""
+        self.observations = RawObservations()
+
     def to_wire(self) -> bytes:
         """The outcome as a header line, then one line per observation.
 
