@@ -1,6 +1,8 @@
-"""pytest setup for the public checks: a plotting backend and an honest summary."""
+"""pytest setup for the public checks: a plotting backend, a time limit, an honest summary."""
 
+import ctypes
 import os
+import threading
 
 import pytest
 
@@ -8,6 +10,49 @@ import pytest
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 _COLLECTED = pytest.StashKey[int]()
+
+# Every public check takes well under a second with a correct planner.
+BUDGET_SECONDS = 5.0
+
+
+class CheckTimedOut(BaseException):
+    """Raised inside a check that runs past its budget (a BaseException, so that a
+    broad ``except Exception`` in the code under test cannot swallow it)."""
+
+    def __str__(self):
+        return (f"this check ran out of its {BUDGET_SECONDS:g} s budget and was stopped. "
+                "An endless loop? The usual causes: the popped state is not removed from "
+                "open_set (so it is popped again and again), closed states are expanded "
+                "again, or the loop does not end when open_set is empty.")
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_call(item):
+    """Run one check with a watchdog thread that stops it once its budget is spent.
+
+    The watchdog raises CheckTimedOut in the thread running the check (plain
+    CPython, so it works on Linux, macOS and Windows alike).
+    """
+    target, finished = ctypes.c_ulong(threading.get_ident()), threading.Event()
+
+    def stop():
+        if not finished.is_set():
+            ctypes.pythonapi.PyThreadState_SetAsyncExc(target, ctypes.py_object(CheckTimedOut))
+
+    watchdog = threading.Timer(BUDGET_SECONDS, stop)
+    watchdog.daemon = True
+    watchdog.start()
+    try:
+        result = yield
+    except CheckTimedOut as error:
+        message = str(error)
+    else:
+        return result
+    finally:
+        finished.set()
+        watchdog.cancel()
+    # Failing outside the except block keeps the report to this one message.
+    pytest.fail(message, pytrace=False)
 
 
 def pytest_collection_finish(session):

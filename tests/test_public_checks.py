@@ -78,3 +78,42 @@ def test_classic_mistakes_fail_with_messages_that_explain(release):
     assert "should return the 8 states one step away" in result.stdout
     assert "the path should be a shortest one, of length 8 + 4*sqrt(2)" in result.stdout
     assert "4 of the public checks failed" in result.stdout
+
+
+def test_an_endless_solve_is_stopped_with_a_message_that_says_why(release):
+    # A solve that forgets open_set.remove pops the same state for ever.
+    forgetful = with_reference(release, ("            self.open_set.remove(x_current)\n", ""))
+    result = public_checks(forgetful)
+    assert result.returncode == 1
+    assert ("this check ran out of its 5 s budget and was stopped. An endless loop? The "
+            "usual causes: the popped state is not removed from open_set") in result.stdout
+    assert "1 failed, 4 passed" in result.stdout
+
+
+def readme_commands(folder: Path) -> list[str]:
+    """The commands of the first code block of the release README."""
+    text = (folder / "README.md").read_text()
+    block = text.split("```", 2)[1]
+    return [line for line in block.strip().splitlines() if line.strip()]
+
+
+@pytest.mark.slow
+def test_the_readme_commands_install_and_check_in_a_fresh_venv_without_the_kit(release,
+                                                                             tmp_path):
+    commands = readme_commands(release)
+    assert commands == ["python3 -m pip install -r requirements.txt", "python3 -m pytest"]
+    venv = tmp_path / "student-venv"
+    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, timeout=120)
+    python = str(venv / "bin" / "python")
+    env = {key: value for key, value in os.environ.items()
+           if not key.startswith(("PYTEST_", "VIRTUAL_ENV", "PYTHONPATH"))}
+    with_reference(release)
+    for command in commands:
+        argv = [python, *command.split()[1:]]
+        done = subprocess.run(argv, cwd=release, env=env, capture_output=True, text=True,
+                              timeout=600)
+        assert done.returncode == 0, (command, done.stdout[-2000:], done.stderr[-2000:])
+    assert "5 passed" in done.stdout
+    kit = subprocess.run([python, "-c", "import autograder"], cwd=release, env=env,
+                         capture_output=True, text=True)
+    assert kit.returncode != 0, "the student's environment must not hold the kit"
