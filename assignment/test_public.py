@@ -10,6 +10,7 @@ are more numerous and are not shown here.
 """
 
 import math
+import warnings
 from itertools import pairwise
 
 import pytest
@@ -76,7 +77,11 @@ def test_get_neighbors_in_open_space_are_the_8_surrounding_states():
     x = (4, 6)
     got = call("get_neighbors", astar.get_neighbors, x)
     expected = sorted((4 + dx, 6 + dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1) if dx or dy)
-    assert isinstance(got, list), f"get_neighbors should return a list, got {type(got).__name__}"
+    assert isinstance(got, list) and all(isinstance(s, tuple) for s in got), (
+        f"get_neighbors returned a {_kind(got)}; the handout asks for a list of TUPLES. "
+        "solve() keeps states in sets and dicts, which need tuples (a numpy array or a list "
+        "cannot be a key): build each neighbour as `(x, y)`."
+    )
     assert len(got) == len(set(map(tuple, got))), f"get_neighbors({x}) repeats a state: {got}"
     assert sorted(map(tuple, got)) == expected, (
         f"in a world with no obstacles, get_neighbors({x}) should return the 8 states one "
@@ -87,9 +92,11 @@ def test_get_neighbors_in_open_space_are_the_8_surrounding_states():
 def test_solve_finds_an_optimal_path_in_the_simple_environment():
     astar = planner()
     found = call("solve", astar.solve)
-    assert found == True, (  # noqa: E712 - a numpy bool is fine too
-        f"solve() should return True: the goal {X_GOAL} is reachable; got {found!r}"
-    )
+    assert found, f"solve() should return True: the goal {X_GOAL} is reachable; got {found!r}"
+    if not isinstance(found, bool):
+        # As when graded: judged by its truth value, with a note.
+        warnings.warn(f"solve() returned a {type(found).__name__}, not True/False as the "
+                      "docstring asks; it was judged by its truth value.", stacklevel=1)
     path = [tuple(x) for x in astar.path or []]
     assert path, "solve() returned True but self.path is empty or None"
     assert path[0] == X_INIT and path[-1] == X_GOAL, (
@@ -109,6 +116,14 @@ def test_solve_finds_an_optimal_path_in_the_simple_environment():
         f"yours has length {cost:.4f} (a longer path usually means a wrong edge cost, "
         f"heuristic, or open-set update)"
     )
+
+
+def _kind(value):
+    """What a returned collection is made of, e.g. ``list of ndarray``."""
+    if not isinstance(value, (list, tuple)):
+        return type(value).__name__
+    items = sorted({type(item).__name__ for item in value})
+    return f"{type(value).__name__} of {' and '.join(items)}" if items else "empty list"
 
 
 def _outside_obstacles(x):

@@ -15,9 +15,13 @@ _COLLECTED = pytest.StashKey[int]()
 BUDGET_SECONDS = 5.0
 
 
-class CheckTimedOut(BaseException):
-    """Raised inside a check that runs past its budget (a BaseException, so that a
-    broad ``except Exception`` in the code under test cannot swallow it)."""
+class TimedOut(BaseException):
+    """Raised by the watchdog (a BaseException, so that a broad ``except
+    Exception`` in the code under test cannot swallow it)."""
+
+
+class CheckTimedOut(TimedOut):
+    """Raised inside a check that runs past its budget."""
 
     def __str__(self):
         return (f"this check ran out of its {BUDGET_SECONDS:g} s budget and was stopped. "
@@ -26,25 +30,49 @@ class CheckTimedOut(BaseException):
                 "again, or the loop does not end when open_set is empty.")
 
 
+class ImportTimedOut(TimedOut):
+    """Raised while the checks' file (and so P1_astar.py) is being imported."""
+
+    def __str__(self):
+        return (f"importing P1_astar.py did not finish within {BUDGET_SECONDS:g} s and was "
+                "stopped: is there code at the top level of the file (outside the class) "
+                "that never ends?")
+
+
 @pytest.hookimpl(wrapper=True)
 def pytest_runtest_call(item):
-    """Run one check with a watchdog thread that stops it once its budget is spent.
+    """Run one check under a watchdog that stops it once its budget is spent."""
+    return (yield from _watched(BUDGET_SECONDS, CheckTimedOut))
 
-    The watchdog raises CheckTimedOut in the thread running the check (plain
-    CPython, so it works on Linux, macOS and Windows alike).
+
+@pytest.hookimpl(wrapper=True)
+def pytest_make_collect_report(collector):
+    """Import the test file (and so P1_astar.py) under the same watchdog.
+
+    Code at the top level of P1_astar.py that never ends would otherwise hang
+    pytest before any check runs.
+    """
+    return (yield from _watched(BUDGET_SECONDS, ImportTimedOut))
+
+
+def _watched(seconds, timed_out):
+    """Run the wrapped hook; past ``seconds``, raise ``timed_out`` in its thread.
+
+    A watchdog thread raises the exception in the thread running the check
+    (plain CPython, so it works on Linux, macOS and Windows alike).
     """
     target, finished = ctypes.c_ulong(threading.get_ident()), threading.Event()
 
     def stop():
         if not finished.is_set():
-            ctypes.pythonapi.PyThreadState_SetAsyncExc(target, ctypes.py_object(CheckTimedOut))
+            ctypes.pythonapi.PyThreadState_SetAsyncExc(target, ctypes.py_object(timed_out))
 
-    watchdog = threading.Timer(BUDGET_SECONDS, stop)
+    watchdog = threading.Timer(seconds, stop)
     watchdog.daemon = True
     watchdog.start()
     try:
         result = yield
-    except CheckTimedOut as error:
+    except TimedOut as error:
         message = str(error)
     else:
         return result
@@ -69,7 +97,10 @@ def pytest_terminal_summary(terminalreporter, exitstatus, config):
     failed = len(terminalreporter.stats.get("failed", [])) + len(
         terminalreporter.stats.get("error", []))
     terminalreporter.section("public checks")
-    if failed:
+    if not total and failed:
+        terminalreporter.write_line("The public checks could not even be loaded: read the "
+                                    "message above, fix P1_astar.py, and run pytest again.")
+    elif failed:
         terminalreporter.write_line(f"{failed} of the public checks failed: read the messages "
                                     "above, fix, and run pytest again.")
     terminalreporter.write_line(f"These were the {total} public checks only. More checks, "

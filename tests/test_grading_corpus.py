@@ -146,3 +146,86 @@ def test_every_variant_loses_the_same_tests_wherever_its_worlds_lie(graded_seede
     for name, variant in VARIANTS.items():
         if variant.kind == "correct":
             assert graded_seeded[seed, name].total == 100, name
+
+
+# -- the public checks and the grader agree ---------------------------------------
+
+# What each public check (assignment/test_public.py) checks, as rubric tests: when
+# a public check fails, the grader must fail at least one of these for the same
+# file (the public checks never reject what the grader accepts).
+PUBLIC_TO_RUBRIC = {
+    "test_distance_is_euclidean": {"distance.fixed_pairs"},
+    "test_is_free_tells_open_space_from_an_obstacle": {"is_free.inside",
+                                                       "is_free.obstacle_interior"},
+    # The public check runs the student's is_free too; the grader grades
+    # get_neighbors with the kit's, and a wrong is_free costs is_free's tests.
+    "test_get_neighbors_in_open_space_are_the_8_surrounding_states": {
+        "get_neighbors.open_space", "get_neighbors.returns_tuples",
+        "get_neighbors.no_self_no_duplicates", *(n for n in RUBRIC if n.startswith("is_free."))},
+    "test_solve_finds_an_optimal_path_in_the_simple_environment": {
+        "integration.hw2_simple", "solve.path_order"},
+}
+# A file the public checks cannot even import (or that exits while imported,
+# which stops pytest itself) fails them all at once.
+PUBLIC_TO_RUBRIC["test_public"] = PUBLIC_TO_RUBRIC["internal"] = set().union(
+    *PUBLIC_TO_RUBRIC.values())
+# The grader runs the handout's constructor before and after the student's and
+# notes what the student's raised (the handout: "the grader uses its own copy
+# of the given code"); the public checks run the file as it is. A file whose
+# own constructor raises therefore fails every public check but not the grader.
+RUNS_ITS_OWN_CONSTRUCTOR = {"constructor_raises_late"}
+
+
+def public_outcomes(name: str, folder: Path) -> dict[str, bool]:
+    """Public check (without its parameters) -> passed, for variant ``name``."""
+    import shutil
+    import subprocess
+    import sys
+    import xml.etree.ElementTree as ElementTree
+
+    release = folder / name
+    shutil.copytree(Path(__file__).resolve().parents[1] / "assignment", release,
+                    ignore=shutil.ignore_patterns("__pycache__", ".*"))
+    (release / "P1_astar.py").write_text(source_of(name))
+    subprocess.run([sys.executable, "-m", "pytest", "-p", "no:cacheprovider", "-q",
+                    "--junitxml", str(release / "report.xml")], cwd=release, timeout=300,
+                   capture_output=True, env={"PATH": "/usr/bin:/bin", "MPLBACKEND": "Agg"})
+    outcomes: dict[str, bool] = {}
+    for case in ElementTree.parse(release / "report.xml").iter("testcase"):
+        check = case.get("name").split("[")[0]
+        ok = not any(child.tag in ("failure", "error") for child in case)
+        outcomes[check] = outcomes.get(check, True) and ok
+    return outcomes
+
+
+@pytest.fixture(scope="module")
+def public(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("public")
+    with ThreadPoolExecutor(2) as threads:
+        return dict(zip(sorted(VARIANTS), threads.map(
+            lambda name: public_outcomes(name, folder), sorted(VARIANTS)), strict=True))
+
+
+def test_the_public_checks_never_reject_what_the_grader_accepts(graded, public):
+    disagree = []
+    for name, outcomes in public.items():
+        if name in RUNS_ITS_OWN_CONSTRUCTOR:
+            assert not any(outcomes.values()) and graded[name].notes, name
+            continue
+        failed = failed_tests(graded[name])
+        for check, ok in outcomes.items():
+            if not ok and not PUBLIC_TO_RUBRIC[check] & failed:
+                disagree.append((name, check))
+    assert disagree == []
+
+
+def test_the_public_solve_check_and_the_graded_run_on_its_world_agree(graded, public):
+    # Both run the student's four stubs on the handout's simple environment.
+    for name, outcomes in public.items():
+        if name in RUNS_ITS_OWN_CONSTRUCTOR:
+            continue  # see RUNS_ITS_OWN_CONSTRUCTOR
+        if "test_solve_finds_an_optimal_path_in_the_simple_environment" in outcomes:
+            public_ok = outcomes["test_solve_finds_an_optimal_path_in_the_simple_environment"]
+            graded_ok = not {"integration.hw2_simple", "solve.path_order"} & failed_tests(
+                graded[name])
+            assert public_ok == graded_ok, name

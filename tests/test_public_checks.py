@@ -117,3 +117,12 @@ def test_the_readme_commands_install_and_check_in_a_fresh_venv_without_the_kit(r
     kit = subprocess.run([python, "-c", "import autograder"], cwd=release, env=env,
                          capture_output=True, text=True)
     assert kit.returncode != 0, "the student's environment must not hold the kit"
+
+
+def test_a_file_that_never_finishes_importing_is_stopped_too(release):
+    (release / "P1_astar.py").write_text("while True:\n    pass\n")
+    result = public_checks(release)
+    assert result.returncode == 2
+    assert ("importing P1_astar.py did not finish within 5 s and was stopped: is there code "
+            "at the top level of the file (outside the class) that never ends?") in result.stdout
+    assert "The public checks could not even be loaded" in result.stdout
