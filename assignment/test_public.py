@@ -27,6 +27,17 @@ LO, HI = (0, 0), (10, 10)
 # combination of steps runs into an obstacle.
 OPTIMAL_COST = 8 + 4 * math.sqrt(2)
 
+# A world where a search that is not quite A* comes back with a longer path:
+# one that leaves a state's parent or f behind when it finds a cheaper route,
+# lets a worse route overwrite a better one, or weights its heuristic, or uses
+# Manhattan distance, or h alone. Its shortest length was computed with the
+# grading kit's own planner.
+TRAP_WIDTH, TRAP_HEIGHT = 7, 9
+TRAP_OBSTACLES = [((5, 5), (6, 7)), ((3, 2), (3, 2)), ((4, 7), (5, 7)), ((3, 7), (3, 8)),
+                  ((3, 1), (3, 1)), ((2, 6), (3, 6))]
+TRAP_INIT, TRAP_GOAL = (7, 8), (0, 0)
+TRAP_OPTIMAL_COST = 12.0711
+
 
 def planner(obstacles=OBSTACLES, x_init=X_INIT, x_goal=X_GOAL, resolution=1):
     """Return an AStar problem on the handout's 10 x 10 world."""
@@ -90,17 +101,30 @@ def test_get_neighbors_in_open_space_are_the_8_surrounding_states():
 
 
 def test_solve_finds_an_optimal_path_in_the_simple_environment():
-    astar = planner()
+    _check_shortest_path(planner(), X_INIT, X_GOAL, OBSTACLES, WIDTH, HEIGHT, OPTIMAL_COST,
+                         "8 + 4*sqrt(2)")
+
+
+def test_solve_finds_a_shortest_path_where_common_bugs_take_a_detour():
+    occupancy = DetOccupancyGrid2D(TRAP_WIDTH, TRAP_HEIGHT, TRAP_OBSTACLES)
+    astar = call("AStar(...), which calls distance(),", AStar, (0, 0),
+                 (TRAP_WIDTH, TRAP_HEIGHT), TRAP_INIT, TRAP_GOAL, occupancy, 1)
+    _check_shortest_path(astar, TRAP_INIT, TRAP_GOAL, TRAP_OBSTACLES, TRAP_WIDTH, TRAP_HEIGHT,
+                         TRAP_OPTIMAL_COST, f"{TRAP_OPTIMAL_COST:.4f}")
+
+
+def _check_shortest_path(astar, x_init, x_goal, obstacles, width, height, optimal, shown):
+    """solve() on ``astar`` finds a valid path of length ``optimal``."""
     found = call("solve", astar.solve)
-    assert found, f"solve() should return True: the goal {X_GOAL} is reachable; got {found!r}"
+    assert found, f"solve() should return True: the goal {x_goal} is reachable; got {found!r}"
     if not isinstance(found, bool):
         # As when graded: judged by its truth value, with a note.
         warnings.warn(f"solve() returned a {type(found).__name__}, not True/False as the "
                       "docstring asks; it was judged by its truth value.", stacklevel=1)
     path = [tuple(x) for x in astar.path or []]
     assert path, "solve() returned True but self.path is empty or None"
-    assert path[0] == X_INIT and path[-1] == X_GOAL, (
-        f"self.path should run from x_init {X_INIT} to x_goal {X_GOAL} inclusive; "
+    assert path[0] == x_init and path[-1] == x_goal, (
+        f"self.path should run from x_init {x_init} to x_goal {x_goal} inclusive; "
         f"it runs from {path[0]} to {path[-1]}"
     )
     for a, b in pairwise(path):
@@ -109,12 +133,14 @@ def test_solve_finds_an_optimal_path_in_the_simple_environment():
             f"consecutive path states {a} -> {b} are not one grid step apart"
         )
     for x in path:
-        assert _outside_obstacles(x), f"the path passes through an obstacle at {x}"
+        assert _outside_obstacles(x, obstacles, width, height), (
+            f"the path passes through an obstacle at {x}")
     cost = sum(math.dist(a, b) for a, b in pairwise(path))
-    assert math.isclose(cost, OPTIMAL_COST, rel_tol=1e-9), (
-        f"the path should be a shortest one, of length 8 + 4*sqrt(2) = {OPTIMAL_COST:.4f}; "
-        f"yours has length {cost:.4f} (a longer path usually means a wrong edge cost, "
-        f"heuristic, or open-set update)"
+    assert math.isclose(cost, optimal, abs_tol=1e-4), (
+        f"the path should be a shortest one, of length {shown} = {optimal:.4f}; yours has "
+        f"length {cost:.4f} (a longer path usually means a wrong edge cost or heuristic, "
+        "or a state whose g, f and parent are not all updated when a cheaper route to it "
+        "is found)"
     )
 
 
@@ -126,10 +152,10 @@ def _kind(value):
     return f"{type(value).__name__} of {' and '.join(items)}" if items else "empty list"
 
 
-def _outside_obstacles(x):
+def _outside_obstacles(x, obstacles, width, height):
     """Return True if ``x`` avoids every grown obstacle (computed here, not by is_free)."""
-    grow_x, grow_y = 0.01 * WIDTH, 0.01 * HEIGHT
+    grow_x, grow_y = 0.01 * width, 0.01 * height
     return not any(
         lo[0] - grow_x <= x[0] <= hi[0] + grow_x and lo[1] - grow_y <= x[1] <= hi[1] + grow_y
-        for lo, hi in OBSTACLES
+        for lo, hi in obstacles
     )

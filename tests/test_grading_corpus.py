@@ -165,6 +165,9 @@ PUBLIC_TO_RUBRIC = {
     "test_solve_finds_an_optimal_path_in_the_simple_environment": {
         "integration.hw2_simple", "solve.path_order"},
 }
+# The trap world runs the student's four stubs on a world of its own: a failure
+# there is some stub's, so the grader must fail something.
+PUBLIC_TO_RUBRIC["test_solve_finds_a_shortest_path_where_common_bugs_take_a_detour"] = set(RUBRIC)
 # A file the public checks cannot even import (or that exits while imported,
 # which stops pytest itself) fails them all at once.
 PUBLIC_TO_RUBRIC["test_public"] = PUBLIC_TO_RUBRIC["internal"] = set().union(
@@ -229,3 +232,22 @@ def test_the_public_solve_check_and_the_graded_run_on_its_world_agree(graded, pu
             graded_ok = not {"integration.hw2_simple", "solve.path_order"} & failed_tests(
                 graded[name])
             assert public_ok == graded_ok, name
+
+
+# What docs/instructor.md says the public checks catch (no trace checks yet:
+# bfs_order, dijkstra and goal_test_on_push keep the optimal cost on both public
+# worlds; the unreachable and is_free-edge bugs are about cases they do not have).
+PUBLIC_MISSES = {"bfs_order", "bounds_ignored", "constructor_raises_early", "dijkstra",
+                 "exhaustive_own_neighbors", "exhaustive_search", "goal_test_on_push",
+                 "margin_ignored", "margin_too_large", "no_snapping", "start_goal_special",
+                 "swapped_axes", "unreachable_exception", "unreachable_loop"}
+
+
+def test_the_public_checks_catch_what_the_instructor_guide_says(public):
+    bugs = {name for name, variant in VARIANTS.items() if variant.kind == "bug"}
+    missed = {name for name in bugs if all(public[name].values())}
+    assert missed == PUBLIC_MISSES
+    assert len(bugs) - len(missed) == 29
+    for name, variant in VARIANTS.items():
+        if variant.kind == "correct" and name not in RUNS_ITS_OWN_CONSTRUCTOR:
+            assert all(public[name].values()), name

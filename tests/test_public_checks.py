@@ -77,7 +77,7 @@ def test_classic_mistakes_fail_with_messages_that_explain(release):
     assert "should be the Euclidean (straight-line) distance 1.414214, got 2.0" in result.stdout
     assert "should return the 8 states one step away" in result.stdout
     assert "the path should be a shortest one, of length 8 + 4*sqrt(2)" in result.stdout
-    assert "4 of the public checks failed" in result.stdout
+    assert "5 of the public checks failed" in result.stdout  # both solve checks among them
 
 
 def test_an_endless_solve_is_stopped_with_a_message_that_says_why(release):
@@ -87,7 +87,7 @@ def test_an_endless_solve_is_stopped_with_a_message_that_says_why(release):
     assert result.returncode == 1
     assert ("this check ran out of its 5 s budget and was stopped. An endless loop? The "
             "usual causes: the popped state is not removed from open_set") in result.stdout
-    assert "1 failed, 4 passed" in result.stdout
+    assert "2 failed, 4 passed" in result.stdout
 
 
 def readme_commands(folder: Path) -> list[str]:
@@ -113,7 +113,7 @@ def test_the_readme_commands_install_and_check_in_a_fresh_venv_without_the_kit(r
         done = subprocess.run(argv, cwd=release, env=env, capture_output=True, text=True,
                               timeout=600)
         assert done.returncode == 0, (command, done.stdout[-2000:], done.stderr[-2000:])
-    assert "5 passed" in done.stdout
+    assert "6 passed" in done.stdout
     kit = subprocess.run([python, "-c", "import autograder"], cwd=release, env=env,
                          capture_output=True, text=True)
     assert kit.returncode != 0, "the student's environment must not hold the kit"
@@ -126,3 +126,24 @@ def test_a_file_that_never_finishes_importing_is_stopped_too(release):
     assert ("importing P1_astar.py did not finish within 5 s and was stopped: is there code "
             "at the top level of the file (outside the class) that never ends?") in result.stdout
     assert "The public checks could not even be loaded" in result.stdout
+
+
+def test_the_trap_worlds_shortest_length_is_the_kits():
+    # The number written into the public checks is what the kit's oracle gives.
+    import ast
+
+    from autograder.oracle import oracle_for
+    from autograder.world import RectWorld
+
+    constants = {}
+    for node in ast.parse((ASSIGNMENT / "test_public.py").read_text()).body:
+        if isinstance(node, ast.Assign) and len(node.targets) == 1:
+            target, value = node.targets[0], ast.literal_eval(node.value) if isinstance(
+                node.value, (ast.Constant, ast.Tuple, ast.List)) else None
+            names = target.elts if isinstance(target, ast.Tuple) else [target]
+            values = value if isinstance(target, ast.Tuple) else [value]
+            constants.update({n.id: v for n, v in zip(names, values, strict=True)})
+    world = RectWorld("public_trap", constants["TRAP_WIDTH"], constants["TRAP_HEIGHT"],
+                      tuple(constants["TRAP_OBSTACLES"]), constants["TRAP_INIT"],
+                      constants["TRAP_GOAL"], 1.0)
+    assert constants["TRAP_OPTIMAL_COST"] == round(oracle_for(world).optimal_cost(), 4)
