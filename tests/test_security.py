@@ -648,17 +648,19 @@ def test_the_reference_observations_are_valid(pool):
     outcomes = []
 
     def spy(source, request, limits):
-        outcomes.append((request, pool.run(source, request, limits)))
-        return outcomes[-1][1]
+        outcome = pool.run(source, request, limits)
+        # A copy: the judge drops each group's observations once it has judged them.
+        outcomes.append((request, {key: outcome.observations[key]
+                                   for key in outcome.observations}))
+        return outcome
 
     result = grade_source("reference", (REPO / "solutions" / "P1_astar.py").read_bytes(),
                           runner=spy)
     assert result.total == 100
-    for request, outcome in outcomes:
+    for request, observations in outcomes:
         for case in request["cases"]:
             payload = {k: v for k, v in case.items() if k != "id"}
-            assert validate.problem([outcome.observations[case["id"]]],
-                                    [_Case(payload)]) is None
+            assert validate.problem([observations[case["id"]]], [_Case(payload)]) is None
 
 
 JUNK = [None, [], "PASSED", {"results": None}, {"results": [{"value": [1, [2, [3]]]}] * 9},
