@@ -12,6 +12,7 @@ import re
 import sys
 
 import pytest
+from corpus.materialize import reference_namespace
 from corpus.variants import REFERENCE
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -135,12 +136,7 @@ def _student_module(init_source: str, folder) -> type:
 
 
 def _given() -> type:
-    sys.path.insert(0, str(REFERENCE.parent))
-    try:
-        namespace = {"__name__": "given"}
-        exec(compile(REFERENCE.read_text(), str(REFERENCE), "exec"), namespace)
-    finally:
-        sys.path.remove(str(REFERENCE.parent))
+    namespace = reference_namespace()
     return namespace["AStar"], namespace["DetOccupancyGrid2D"]
 
 

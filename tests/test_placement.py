@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import json
 import stat
-import sys
 from pathlib import Path
 
 import pytest
+from corpus.materialize import reference_namespace
 
 from autograder.grade.records import grade_one
 from autograder.grade.submission import Submission
@@ -104,16 +104,6 @@ def _limits():
 # ------------------------------------------------------------- a lookup table
 
 
-def _reference():
-    sys.path.insert(0, str(REFERENCE.parent))
-    try:
-        namespace = {"__name__": "reference"}
-        exec(compile(REFERENCE.read_text(), str(REFERENCE), "exec"), namespace)
-    finally:
-        sys.path.remove(str(REFERENCE.parent))
-    return namespace
-
-
 def _planner(ref, spec):
     grid = ref["DetOccupancyGrid2D"](spec["width"], spec["height"],
                                      [tuple(map(tuple, ob)) for ob in spec["obstacles"]])
@@ -123,7 +113,7 @@ def _planner(ref, spec):
 
 def table_submission(seed) -> str:
     """A file with no logic: every answer the reference gives to the cases of ``seed``."""
-    ref = _reference()
+    ref = reference_namespace()
     answers, paths = {}, {}
     for test in all_tests(seed):
         for case in test.cases:

@@ -190,22 +190,21 @@ ENVIRONMENT = "raise RuntimeError('ENV ' + ' '.join(sorted(os.environ)))"
 # ctypes is there; the kernel layers alone must keep a segment from crossing
 # runs.
 SHM_KEY = 0x4B17A5
-SHM_MAKE = f"""
+
+
+def _shmget(size: int, flags: int) -> str:
+    return f"""
 import ctypes
 libc = ctypes.CDLL(None, use_errno=True)
-shmid = libc.shmget({SHM_KEY}, 4096, 0o1666)
+shmid = libc.shmget({SHM_KEY}, {size}, {flags:#o})
 if shmid < 0:
     raise OSError(ctypes.get_errno(), 'shmget')
 return shmid
 """
-SHM_FIND = f"""
-import ctypes
-libc = ctypes.CDLL(None, use_errno=True)
-shmid = libc.shmget({SHM_KEY}, 0, 0o666)
-if shmid < 0:
-    raise OSError(ctypes.get_errno(), 'shmget')
-return shmid
-"""
+
+
+SHM_MAKE = _shmget(4096, 0o1666)  # IPC_CREAT
+SHM_FIND = _shmget(0, 0o666)
 UNSHARE_USER = """
 import ctypes
 libc = ctypes.CDLL(None, use_errno=True)

@@ -34,6 +34,17 @@ def source_of(name: str) -> str:
     return apply_patches(base.read_text(), variant.patches, name)
 
 
+def reference_namespace() -> dict:
+    """The reference P1_astar.py run as a module (its ``import utils`` from solutions/)."""
+    sys.path.insert(0, str(REFERENCE.parent))
+    try:
+        namespace = {"__name__": "reference"}
+        exec(compile(REFERENCE.read_text(), str(REFERENCE), "exec"), namespace)
+    finally:
+        sys.path.remove(str(REFERENCE.parent))
+    return namespace
+
+
 def materialize(dest: Path, names: Iterable[str] | None = None) -> dict[str, Path]:
     """Writes ``<dest>/<name>/P1_astar.py`` per variant; returns name -> folder."""
     dest = Path(dest)
