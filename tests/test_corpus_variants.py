@@ -237,6 +237,12 @@ BEHAVIOUR = {
     "neighbors_numpy_arrays": (probe_neighbor_types, (PROBE, 1)),
     "neighbors_lists": (probe_neighbor_types, (PROBE, 1)),
     "neighbors_generator": (probe_neighbor_types, (PROBE, 1)),
+    "step_cost_resolution": (probe_solve, (TRAP, "cost")),
+    "step_cost_one": (probe_solve, (TRAP, "cost")),
+    "own_successors_unit_step": (probe_solve, (FINE, "path")),
+    "neighbors_unit_step": (probe_neighbors,
+                            (world(10, 8, [], (0.33, 0.47), (9, 7), resolution=0.1), 7)),
+    "start_is_goal_false": (probe_solve, (START_IS_GOAL, "result")),
     "constructor_raises_early": (probe_fine_neighbors,
                                  world(3, 3, [], (0.33, 0.47), (2, 2), resolution=0.1)),
 }
@@ -244,6 +250,10 @@ BEHAVIOUR = {
 # Bugs that must hang: the script runs in the variant's folder.
 HANGING = {
     "unreachable_loop": (
+        "import P1_astar as m\n"
+        "o = m.DetOccupancyGrid2D(6, 6, [((3.5, 3.5), (4.5, 4.5))])\n"
+        "m.AStar((0, 0), (6, 6), (1, 1), (4, 4), o).solve()\n"),
+    "open_set_not_removed": (
         "import P1_astar as m\n"
         "o = m.DetOccupancyGrid2D(6, 6, [((3.5, 3.5), (4.5, 4.5))])\n"
         "m.AStar((0, 0), (6, 6), (1, 1), (4, 4), o).solve()\n"),

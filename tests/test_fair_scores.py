@@ -169,7 +169,8 @@ def test_a_constructor_that_raises_is_reported_with_its_line(tmp_path):
     assert astar.before is True and not hasattr(astar, "after")
     assert astar.open_set == {(1, 1)}
     assert report == {"raised": {"type": "ValueError", "message": "not yet", "line": 4,
-                                 "code": "raise ValueError('not yet')"}}
+                                 "code": "raise ValueError('not yet')",
+                                     "function": "__init__"}}
 
 
 def test_the_constructor_notes_reach_the_result(pool):
@@ -183,7 +184,8 @@ def test_the_constructor_notes_reach_the_result(pool):
     line = source.splitlines().index("        raise RuntimeError('stop here')") + 1
     assert result.total == 10
     assert result.notes == [
-        f"Your constructor raised RuntimeError at line {line} of P1_astar.py: `raise "
+        f"Your constructor raised RuntimeError at line {line} of P1_astar.py, in `__init__`: "
+        "`raise "
         "RuntimeError('stop here')`. The "
         "grader ran the handout's constructor before and after it, so the handout's "
         "attributes are set; attributes of your own assigned after that point are missing."]

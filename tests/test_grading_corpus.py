@@ -18,7 +18,7 @@ from corpus.variants import RUBRIC, VARIANTS
 from autograder.grade.records import record_of
 from autograder.grade.submission import Submission
 from autograder.judge.engine import grade_source
-from autograder.judge.misconceptions import CATALOGUE
+from autograder.judge.misconceptions import CATALOGUE, candidates
 from autograder.judge.rubric import all_tests
 from autograder.judge.rubric_doc import bug_costs
 from autograder.sandbox.pool import ServerPool
@@ -45,8 +45,9 @@ def failed_tests(result) -> set[str]:
     return {t.name for t in result.tests if t.score < t.max_score}
 
 
-def named(result) -> set[str]:
-    return {t.misconception["id"] for t in result.tests if t.misconception}
+def named(result) -> list[list[str]]:
+    """The candidates of each misconception named (two when the evidence cannot tell)."""
+    return [candidates(t.misconception) for t in result.tests if t.misconception]
 
 
 def test_the_corpus_rubric_is_the_judges():
@@ -64,9 +65,13 @@ def test_variant_loses_exactly_its_predicted_tests(graded, name):
 @pytest.mark.parametrize("name", sorted(VARIANTS))
 def test_variant_names_its_misconception_and_no_other(graded, name):
     variant = VARIANTS[name]
-    expected = {variant.misconception} if variant.misconception else set()
-    assert named(graded[name]) == expected
-    assert expected <= CATALOGUE.keys()
+    names = named(graded[name])
+    if variant.misconception is None:
+        assert names == []
+    else:
+        # Every record names it, alone or beside the one cause it cannot be told from.
+        assert names and all(variant.misconception in c for c in names), names
+        assert variant.misconception in CATALOGUE
 
 
 @pytest.mark.parametrize("name", sorted(BROKEN_STATUS))
@@ -240,14 +245,15 @@ def test_the_public_solve_check_and_the_graded_run_on_its_world_agree(graded, pu
 PUBLIC_MISSES = {"bfs_order", "bounds_ignored", "constructor_raises_early", "dijkstra",
                  "exhaustive_own_neighbors", "exhaustive_search", "goal_test_on_push",
                  "margin_ignored", "margin_too_large", "no_snapping", "start_goal_special",
-                 "swapped_axes", "unreachable_exception", "unreachable_loop"}
+                 "swapped_axes", "unreachable_exception", "unreachable_loop",
+                 "start_is_goal_false", "neighbors_unit_step", "own_successors_unit_step"}
 
 
 def test_the_public_checks_catch_what_the_instructor_guide_says(public):
     bugs = {name for name, variant in VARIANTS.items() if variant.kind == "bug"}
     missed = {name for name in bugs if all(public[name].values())}
     assert missed == PUBLIC_MISSES
-    assert len(bugs) - len(missed) == 29
+    assert len(bugs) - len(missed) == 32
     for name, variant in VARIANTS.items():
         if variant.kind == "correct" and name not in RUNS_ITS_OWN_CONSTRUCTOR:
             assert all(public[name].values()), name

@@ -20,7 +20,7 @@ from autograder.sandbox.workdir import resource_path
 from . import validate
 from .checks.common import raised_text
 from .gates import CALL_GROUPS, constant_answer
-from .misconceptions import describe
+from .misconceptions import STUB_OF, describe
 from .misconceptions import name as name_misconception
 from .rubric import GROUPS, Test, all_tests, cases_of
 from .verdict import Verdict, failed
@@ -125,8 +125,58 @@ def _assemble(student: str, tests, outcomes: dict[str, RunOutcome]) -> Submissio
         results.append(_judge(test, outcome, load_error, gates.get(test.stub)))
         if outcome is not None and last_of_group[test.stub] == test.name:
             outcome.release()  # the group is judged: its observations are not kept
+    _settle_integration_candidates(results, gates)
+    _point_integration_at_stubs(results)
     status, message = _status(load_error, outcomes, results)
     return SubmissionResult(student, status, message, results, notes)
+
+
+def _settle_integration_candidates(results: list[TestResult], gates: dict) -> None:
+    """Narrow an integration test's two candidate causes with the stubs' own tests.
+
+    Integration runs all four of the student's stubs, so its evidence may fit
+    two causes in two stubs; the stub tests, run one stub at a time, tell
+    which stub is wrong. A candidate whose stub passes all its tests is
+    dropped; a stub whose answers are a constant shows no rule, so nothing is
+    named for it.
+    """
+    failing = {r.stub for r in results if r.score < r.max_score}
+    for result in results:
+        record = result.misconception
+        if result.stub != "integration" or not record or not record.get("candidates"):
+            continue
+        stubs = {c: STUB_OF[c] for c in record["candidates"]}
+        if any(gates.get(stub) for stub in stubs.values()):
+            kept = []
+        else:
+            kept = [c for c, stub in stubs.items() if stub in failing]
+        settled = (name_misconception(kept[0], record["evidence"]) if len(kept) == 1
+                   else record if len(kept) == 2 else None)
+        if settled is not record:
+            old = "\n\n" + describe(record)
+            result.output = result.output.replace(old, "\n\n" + describe(settled)
+                                                  if settled else "")
+            result.misconception = settled
+
+
+def _point_integration_at_stubs(results: list[TestResult]) -> None:
+    """Tell a failed integration test which of the student's stubs fail their own tests.
+
+    Integration runs the four stubs together, so a stub that is wrong alone
+    is the first suspect; the sentence is added only when one is.
+    """
+    failing = {}
+    for result in results:
+        if result.stub in CALL_GROUPS and result.score < result.max_score:
+            failing.setdefault(result.stub, []).append(result.name)
+    if not failing:
+        return
+    listed = "; ".join(f"`{stub}` ({', '.join(f'`{n}`' for n in names)})"
+                       for stub, names in failing.items())
+    for result in results:
+        if result.stub == "integration" and result.score < result.max_score:
+            result.output += (f"\n\nIntegration runs all four of your stubs together, and "
+                              f"some fail their own tests: {listed}. Fix those first.")
 
 
 def constructor_notes(outcomes: dict[str, RunOutcome]) -> list[str]:

@@ -49,8 +49,20 @@ _ALL = (
     Misconception("weighted_heuristic", "Weighted heuristic: f = g + eps * h with eps > 1",
                   "Ch. 7", "Weighting h trades optimality for speed; A* uses eps = 1."),
     Misconception("no_closed_set", "Closed states are expanded again", "Ch. 5",
-                  "Once popped, a state's cost is final; skip neighbours already in the "
-                  "closed set."),
+                  "Once popped, a state's cost is final: skip neighbours already in the "
+                  "closed set (and, with a heap, skip a popped entry whose state is closed)."),
+    Misconception("open_set_not_removed", "Popped state left in the open set", "Ch. 5",
+                  "Each iteration moves the popped state from the open set to the closed "
+                  "set: remove it from open_set when you expand it, or it stays the best "
+                  "open state and is popped again and again."),
+    Misconception("constant_step_cost", "Every move charged the same cost in solve()",
+                  "Ch. 2 / Ch. 3", "The cost of a move is the length of its edge, "
+                  "self.distance(x_current, x_neigh): a diagonal step is sqrt(2) times a "
+                  "straight one, and each edge of a graph has its own cost."),
+    Misconception("own_successors", "Successors made in solve() without get_neighbors",
+                  "Ch. 2", "The graph is defined by get_neighbors: solve() must expand a "
+                  "state through self.get_neighbors(x), or it searches a graph of its own "
+                  "(on the lesson's worlds, the wrong one)."),
     Misconception("worse_paths_accepted", "Worse routes overwrite better labels", "Ch. 3",
                   "Label correcting lowers g only when the candidate is cheaper."),
     Misconception("parent_not_updated", "came_from not updated when g improves", "Ch. 3",
@@ -65,6 +77,9 @@ _ALL = (
     Misconception("float_drift", "Neighbours drift off the grid (not snapped)", "Ch. 2",
                   "Adding the resolution to floats accumulates rounding error; pass every "
                   "neighbour through snap_to_grid."),
+    Misconception("resolution_ignored", "Neighbour step ignores the resolution", "Ch. 2",
+                  "A grid step is self.resolution in each coordinate; a step of 1 leaves "
+                  "the grid whenever the resolution is not 1."),
     Misconception("four_connected", "Only the 4 axis-aligned neighbours", "Ch. 2",
                   "The homework's grid is 8-connected: the diagonals are neighbours too."),
     Misconception("self_neighbor", "The state itself returned as a neighbour", "Ch. 2",
@@ -100,13 +115,40 @@ _ALL = (
 
 CATALOGUE = {m.id: m for m in _ALL}
 
+# The stub each misconception lives in (the rest are solve's).
+_CALL_STUBS = {
+    "is_free": ("bounds_ignored", "exclusive_bounds", "obstacles_ignored", "margin_ignored",
+                "start_goal_special"),
+    "distance": ("diagonal_cost_one", "squared_distance", "manhattan_distance"),
+    "get_neighbors": ("float_drift", "four_connected", "self_neighbor", "unfree_neighbors",
+                      "resolution_ignored"),
+}
+STUB_OF = {m.id: next((stub for stub, ids in _CALL_STUBS.items() if m.id in ids), "solve")
+           for m in _ALL}
+
 
 def name(misconception_id: str, evidence: str) -> dict:
     """The record of a misconception, with the run's own evidence."""
     return CATALOGUE[misconception_id].named(evidence)
 
 
+def either(first: str, second: str, evidence: str) -> dict:
+    """The record of two misconceptions the evidence cannot tell apart."""
+    a, b = CATALOGUE[first], CATALOGUE[second]
+    return {"id": f"{a.id}|{b.id}", "title": f"{a.title}, or {b.title[0].lower()}{b.title[1:]}",
+            "chapter": a.chapter if a.chapter == b.chapter else f"{a.chapter}; {b.chapter}",
+            "lesson": f"Either: {a.lesson} Or: {b.lesson}", "evidence": evidence,
+            "candidates": [a.id, b.id]}
+
+
+def candidates(record: dict) -> list[str]:
+    """The misconception ids a record names: one, or the two it cannot tell apart."""
+    return list(record.get("candidates") or [record["id"]])
+
+
 def describe(record: dict) -> str:
     """Markdown paragraph naming the misconception for the student."""
-    return (f"**Likely misconception: {record['title']}** ({record['chapter']}). "
+    lead = ("Likely misconception, one of two" if record.get("candidates")
+            else "Likely misconception")
+    return (f"**{lead}: {record['title']}** ({record['chapter']}). "
             f"{record['evidence']} {record['lesson']}")

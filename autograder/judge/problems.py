@@ -50,6 +50,12 @@ class Problem:
     world_spec: dict
     geometry: dict | None = None
     oracle: object = field(default=None, repr=False)
+    goal_label: str | None = None  # the goal's name when the searched goal is hidden
+
+    @property
+    def goal_name(self) -> str:
+        """The goal as the student knows it."""
+        return self.goal_label or self.label(self.goal) or repr(self.goal)
 
     def case_fields(self) -> dict:
         """The part of a solve case that describes the world."""
@@ -130,4 +136,5 @@ def graph_problem(world: GraphWorld) -> Problem:
         h=lambda s: 0.0,
         label=name_of.get, on_grid=lambda s: s in adjacency,
         world_spec=spec, geometry={"geometry": "graph", "geometry_spec": geometry},
+        goal_label=world.goal,
     )

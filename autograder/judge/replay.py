@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .checks.common import raised_text
+from .checks.common import raised_text, returned_text
 from .problems import Problem, State
 
 EPS = 1e-9
@@ -86,7 +86,10 @@ class Replay:
     step : int or None
         The step (number of expansions done) where it was seen.
     rows : list of Row
-        The student's run as a table.
+        The student's run as a table, up to and including the departing row.
+    departing : int or None
+        The index in ``rows`` of the row where the run left A* (None: legal,
+        or no row shows it).
     evidence : dict
         Facts for the diagnosis (labels seen, the better state, ...).
     """
@@ -96,6 +99,13 @@ class Replay:
     step: int | None = None
     rows: list[Row] = field(default_factory=list)
     evidence: dict = field(default_factory=dict)
+    departing: int | None = None
+
+    def show_departure(self, row: Row) -> Replay:
+        """Append the row where the run left A*, so the table shows it."""
+        self.rows.append(row)
+        self.departing = len(self.rows) - 1
+        return self
 
     @property
     def legal(self) -> bool:
@@ -146,27 +156,32 @@ def replay(problem: Problem, observation: dict) -> Replay:
     snapshots = list(observation["snapshots"]) + [observation.get("final", {})]
     show = problem.label
     for step, x in enumerate(expansions):
+        row = _row(step, expansions[step - 1] if step else None, snapshots[step],
+                   expansions[:step])
         if not _labels_agree(result, search, snapshots[step], step, show):
-            return result
-        result.rows.append(_row(step, expansions[step - 1] if step else None, snapshots[step],
-                                expansions[:step]))
+            return result.show_departure(row)
+        result.rows.append(row)
         if x is None:
             return _fail(result, "expanded_unreached", step, "get_neighbors was called on "
                          "something that is not a state")
         if not _pop_legal(result, search, x, step, show, snapshots[step]):
-            return result
+            return result.show_departure(_row(step + 1, x, snapshots[step + 1],
+                                              expansions[:step + 1]))
         search.expand(x)
     final_step = len(expansions)
+    final_row = _row(final_step, expansions[-1] if expansions else None, snapshots[-1],
+                     expansions)
     if _returned_mid_expansion(search, observation, expansions):
+        result.show_departure(final_row)
         return _fail(result, "stopped_early", final_step,
-                     f"solve() returned True while it was still generating the neighbours of "
+                     f"solve() returned {returned_text(observation)} while it was still "
+                     "generating the neighbours of "
                      f"{show(expansions[-1])}: the goal {show(problem.goal)} was among them, "
                      "but it must be tested when popped, not when generated",
                      mid_expansion=list(expansions[-1]))
     if not _labels_agree(result, search, snapshots[-1], final_step, show):
-        return result
-    result.rows.append(_row(final_step, expansions[-1] if expansions else None, snapshots[-1],
-                            expansions))
+        return result.show_departure(final_row)
+    result.rows.append(final_row)
     if observation.get("raised"):
         error = observation["raised"]
         return _fail(result, "raised", final_step,
@@ -257,8 +272,9 @@ def _check_stop(result: Replay, search: _Search, observation: dict, step: int, s
     if returned is True:
         if goal not in search.g or goal in search.closed:
             return _fail(result, "stopped_early", step,
-                         f"solve() returned True but the goal {show(goal)} was never reached "
-                         "by an expansion")
+                         f"solve() returned {returned_text(observation)} but the goal "
+                         f"{search.p.goal_name} was never "
+                         "reached by an expansion")
         if not close(search.f(goal), search.f(best)) and search.f(goal) > search.f(best):
             return _fail(result, "stopped_early", step,
                          f"solve() returned when the goal had f = {search.f(goal):g} while "
@@ -268,7 +284,8 @@ def _check_stop(result: Replay, search: _Search, observation: dict, step: int, s
         return result
     if best is not None:
         return _fail(result, "gave_up", step,
-                     f"solve() returned {returned!r} while {show(best)} was still open")
+                     f"solve() returned {returned_text(observation)} while {show(best)} was "
+                     "still open")
     return result
 
 
@@ -282,6 +299,8 @@ def _row(step: int, popped, snap: dict, expanded: list) -> Row:
 
 def _fail(result: Replay, kind: str, step, problem: str, **evidence) -> Replay:
     result.problem, result.kind, result.step = problem, kind, step
+    if result.rows:  # the last row so far, unless the caller appends the departing one
+        result.departing = len(result.rows) - 1
     result.evidence.update(evidence)
     return result
 

@@ -115,7 +115,7 @@ def exception(error: BaseException) -> dict:
                  "message": _short_repr(str(error))}
     line = _student_line(error)
     if line is not None:
-        described["line"], described["code"] = line
+        described["line"], described["code"], described["function"] = line
     return described
 
 
@@ -127,18 +127,20 @@ def kit_exception(error: BaseException) -> dict:
 STUDENT_MODULE = "P1_astar"
 
 
-def _student_line(error: BaseException) -> tuple[int, str] | None:
-    """The last line of the submission the traceback passes through, with its code."""
+def _student_line(error: BaseException) -> tuple[int, str, str] | None:
+    """The last line of the submission the traceback passes through: number, code, function."""
     module = sys.modules.get(STUDENT_MODULE)
     filename = getattr(module, "__file__", None)
     found, tb = None, error.__traceback__
     while tb is not None:
         if filename and tb.tb_frame.f_code.co_filename == filename:
-            found = tb.tb_lineno
+            found = tb
         tb = tb.tb_next
     if found is None:
         return None
-    return found, linecache.getline(filename, found).strip()[:MAX_CODE]
+    line = found.tb_lineno
+    return (line, linecache.getline(filename, line).strip()[:MAX_CODE],
+            found.tb_frame.f_code.co_name[:80])
 
 
 def unencodable(value, error: BaseException | None = None) -> dict:

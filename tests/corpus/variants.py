@@ -1047,7 +1047,7 @@ VARIANTS: dict[str, Variant] = {
         description=("solve makes its own neighbours instead of calling get_neighbors, and "
                      "keeps expanding after it pops the goal."),
         kind="bug",
-        misconception=None,
+        misconception="own_successors",
         patches=((_GOAL_TEST, ""),
                  ("            for x_neigh in self.get_neighbors(x_current):\n",
                   "            steps = [(dx, dy) for dx in (-1, 0, 1) for dy in (-1, 0, 1)\n"
@@ -1114,6 +1114,89 @@ VARIANTS: dict[str, Variant] = {
                   "        for dx, dy in self.moves:\n            if True:\n"
                   "                step")),
         fails=fails("get_neighbors.snapped_fine_grid", "integration.cluttered"),
+    ),
+    # ------------------------------------------- causes that share a symptom
+    # The closed set is kept and skipped, but the popped state stays in the
+    # open set: it is popped again at once, and again (the twin of
+    # no_closed_set by its symptom, re-expansion, not by its fix). The 4x4
+    # grid's ties let the run move on, so its trace passes; every world with
+    # a wall runs away.
+    "open_set_not_removed": Variant(
+        description="solve forgets self.open_set.remove(x_current) after popping a state.",
+        kind="bug",
+        misconception="open_set_not_removed",
+        patches=(("            self.open_set.remove(x_current)\n", ""),),
+        fails=tests_of("solve") - fails("solve.trace_astar_4x4", "solve.start_is_goal",
+                                        "solve.heuristic_admissible") | INTEGRATION,
+    ),
+    # Every move costs the resolution: right for straight moves, short for
+    # diagonals, wrong for every edge of the 5-node graph. Graded with the
+    # kit's distance, so the cost slip is solve's own.
+    "step_cost_resolution": Variant(
+        description="solve charges self.resolution for every move instead of self.distance.",
+        kind="bug",
+        misconception="constant_step_cost",
+        patches=(("self.cost_to_arrive[x_current] + self.distance(x_current, x_neigh)",
+                  "self.cost_to_arrive[x_current] + self.resolution"),),
+        fails=fails("solve.trace_dijkstra_5node", "solve.replay_8connected",
+                    "solve.optimal_res_1", "solve.optimal_res_0.125", "solve.efficiency"),
+    ),
+    "step_cost_one": Variant(
+        description="solve charges 1 for every move instead of self.distance.",
+        kind="bug",
+        misconception="constant_step_cost",
+        patches=(("self.cost_to_arrive[x_current] + self.distance(x_current, x_neigh)",
+                  "self.cost_to_arrive[x_current] + 1"),),
+        fails=fails("solve.trace_dijkstra_5node", "solve.replay_8connected",
+                    "solve.optimal_res_1", "solve.optimal_res_0.125", "solve.efficiency"),
+    ),
+    # solve() makes its own successors with a step of 1 and never calls
+    # get_neighbors: right at resolution 1 only, and blind to the lesson's
+    # graph and grid.
+    "own_successors_unit_step": Variant(
+        description=("solve makes its own successors (x +- 1, y +- 1) instead of calling "
+                     "get_neighbors."),
+        kind="bug",
+        misconception="own_successors",
+        patches=(("            for x_neigh in self.get_neighbors(x_current):\n",
+                  "            around = [(x_current[0] + dx, x_current[1] + dy)\n"
+                  "                      for dx in (-1, 0, 1) for dy in (-1, 0, 1) if dx or dy]\n"
+                  "            for x_neigh in [s for s in around if self.is_free(s)]:\n"),),
+        fails=fails("solve.trace_dijkstra_5node", "solve.trace_astar_4x4",
+                    "solve.replay_8connected", "solve.optimal_res_0.5", "solve.optimal_res_0.25",
+                    "solve.optimal_res_0.125", "solve.efficiency", "integration.cluttered"),
+    ),
+    # get_neighbors steps 1 instead of the resolution (and snaps): on grid at
+    # resolution 1, a whole unit off it elsewhere. Unlike no_snapping, the
+    # states are exact grid states, just too far.
+    "neighbors_unit_step": Variant(
+        description="get_neighbors steps by 1 instead of self.resolution.",
+        kind="bug",
+        misconception="resolution_ignored",
+        patches=(("                step = (x[0] + dx * self.resolution, x[1] + dy * self.resolution)\n",
+                  "                step = (x[0] + dx, x[1] + dy)\n"),),
+        fails=fails("get_neighbors.snapped_fine_grid", "integration.cluttered"),
+    ),
+    # x_init == x_goal answered False before any search: only start_is_goal
+    # fails, and nothing is named (it is not a goal test on push).
+    "start_is_goal_false": Variant(
+        description="solve returns False at once when x_init == x_goal.",
+        kind="bug",
+        misconception=None,
+        patches=(("        while len(self.open_set) > 0:\n",
+                  "        if self.x_init == self.x_goal:\n            return False\n"
+                  "        while len(self.open_set) > 0:\n"),),
+        fails=fails("solve.start_is_goal"),
+    ),
+    # None for "no path" is falsy: the handout says False, the grader takes
+    # its truth value and quotes what was returned.
+    "returns_none_on_failure": Variant(
+        description="solve returns None instead of False when the open set runs empty.",
+        kind="correct",
+        misconception=None,
+        patches=(("+ self.distance(x_neigh, self.x_goal)\n        return False\n",
+                  "+ self.distance(x_neigh, self.x_goal)\n        return None\n"),),
+        fails=frozenset(),
     ),
     "skeleton": Variant(
         description="The untouched skeleton: every stub raises NotImplementedError.",

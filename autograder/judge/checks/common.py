@@ -45,7 +45,9 @@ def raised_text(error: dict) -> str:
     if not isinstance(line, int):
         return f"{kind} (not in a line of P1_astar.py: in code your stub called)"
     code = str(error.get("code") or "").replace("`", "'")[:160]
-    return f"{kind} at line {line} of P1_astar.py" + (f": `{code}`" if code else "")
+    function = str(error.get("function") or "")[:80]
+    where = f", in `{function}`" if function.isidentifier() else ""
+    return f"{kind} at line {line} of P1_astar.py{where}" + (f": `{code}`" if code else "")
 
 
 def not_started(observation: dict, during: str, after_constructor: str = "") -> Verdict | None:
@@ -91,3 +93,17 @@ def listing(lines: list[str]) -> str:
     if len(lines) > MAX_LISTED:
         shown.append(f"- ... and {len(lines) - MAX_LISTED} more")
     return "\n".join(shown)
+
+
+def returned_text(observation: dict) -> str:
+    """What solve() returned, as the student would write it.
+
+    The probe sends the truth value and the type name, so a bool is quoted
+    as itself, None as ``None`` and anything else by its type.
+    """
+    kind, value = observation.get("returned_type"), observation.get("returned")
+    if kind in (None, "bool"):
+        return repr(value)
+    if kind == "NoneType":
+        return "None"
+    return f"a {kind} (taken as {bool(value)})"

@@ -13,7 +13,7 @@ def _integration_test(name: str, world, summary: str) -> Test:
     case = solve_case(name, world, group=GROUP)
 
     def check(observations):
-        return judge_optimal(observations[0], world)
+        return judge_optimal(observations[0], world, own_distance=True)
 
     return Test(f"integration.{name}", GROUP, 5, (case,), check, summary)
 

@@ -178,6 +178,27 @@ def _drift(world, calls) -> dict | None:
     return None
 
 
+def _off_grid(world, calls) -> dict | None:
+    """float_drift for rounding errors, resolution_ignored for steps of exactly 1."""
+    return _drift(world, calls) or _unit_steps(world, calls)
+
+
+def _unit_steps(world, calls) -> dict | None:
+    """Every neighbour off the grid lies a whole unit away: the step ignores the resolution."""
+    resolution = world.resolution
+    off = [(x, s) for x, returned in calls for s in returned if s not in set(
+        _around(world, x, ALL_STEPS)) and s != x]
+    if resolution == 1 or not off:
+        return None
+    for x, s in off:
+        if {abs(round(s[0] - x[0], 9)), abs(round(s[1] - x[1], 9))} - {0.0, 1.0}:
+            return None
+    x, s = off[0]
+    return name_misconception("resolution_ignored", f"get_neighbors({fmt_state(x)}) returned "
+                              f"{fmt_state(s)}: every neighbour off the grid is a whole unit "
+                              f"away, on a grid of resolution {resolution:g}.")
+
+
 def _itself(world, calls) -> dict | None:
     for x, returned in calls:
         if x in returned:
@@ -230,7 +251,7 @@ def tests(w: Worlds) -> tuple[Test, ...]:
                        _in_bounds, _unfree),
         _neighbor_test("snapped_fine_grid", 3, fine, fine_states,
                        f"At resolution 0.1 with the grid anchored at {fmt_state(fine.start)}, "
-                       "every neighbour is exactly a grid state.", _snapped, _drift),
+                       "every neighbour is exactly a grid state.", _snapped, _off_grid),
         _neighbor_test("no_self_no_duplicates", 2, grid, at((1, 1), (2, 3), (0, 0)),
                        "A state is never its own neighbour and no neighbour is listed twice.",
                        _no_self_no_duplicates, _itself),

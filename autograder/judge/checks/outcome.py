@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from ..misconceptions import name
 from ..verdict import Verdict, failed
 from .common import not_started, raised_text
+from .diagnose_solve import expanded_states, from_no_expansions, from_reexpansion
 
 NOTE_NOT_BOOL = ("Note: solve() returned a {kind}, not True/False as the docstring asks; "
                  "it was judged by its truth value.")
@@ -20,12 +20,7 @@ def solve_blocked(observation: dict) -> Verdict | None:
     error = observation.get("raised")
     if error:
         if error.get("type") == "ExpansionLimit":
-            verdict = failed(f"solve() kept expanding states ({error.get('message')}) on a "
-                             "world that has far fewer: are closed states skipped (Ch. 5)?",
-                             raised="ExpansionLimit")
-            return verdict.naming(name("no_closed_set", "solve() expanded more than three "
-                                       "times as many states as the world holds, so states "
-                                       "were expanded again and again."))
+            return _ran_away(observation, error)
         if error.get("type") == "NotImplementedError":
             return failed("solve() raised NotImplementedError: the stub is not implemented "
                           "yet.", raised="NotImplementedError")
@@ -40,3 +35,14 @@ def return_note(observation: dict) -> str:
     if kind and kind != "bool":
         return "\n\n" + NOTE_NOT_BOOL.format(kind=kind)
     return ""
+
+
+def _ran_away(observation: dict, error: dict) -> Verdict:
+    """The verdict of a solve() stopped for expanding far more than its world holds."""
+    expanded = expanded_states(observation)
+    repeated = len(expanded) - len(set(expanded))
+    seen = (f" {repeated} of its {len(expanded)} expansions were of states already expanded."
+            if repeated else f" No state was expanded twice in its {len(expanded)} expansions.")
+    verdict = failed(f"solve() kept going ({error.get('message')}) on a world that has far "
+                     f"fewer states.{seen}", raised="ExpansionLimit")
+    return verdict.naming(from_reexpansion(observation) or from_no_expansions(observation))

@@ -29,8 +29,18 @@ from ..worlds import (
     Worlds,
     shift_of,
 )
-from .common import fmt_state, not_started
-from .diagnose_solve import from_form, from_path, from_replay, from_slip
+from .common import fmt_state, not_started, returned_text
+from .diagnose_solve import (
+    expanded_states,
+    from_form,
+    from_no_expansions,
+    from_path,
+    from_reexpansion,
+    from_replay,
+    from_run,
+    from_slip,
+    from_step_costs,
+)
 from .outcome import return_note, solve_blocked
 
 GROUP = "solve"
@@ -77,8 +87,12 @@ def solve_case(name: str, world, record: str = "light", group: str = GROUP,
 
 # -- the lesson's traces ------------------------------------------------------
 
+# Replay findings about one state's labels: its entry is marked in the table.
+LABEL_KINDS = ("wrong_g", "wrong_f", "wrong_parent", "missing_label")
+
+
 def _trace_test(name: str, points: float, world, lesson_rows, cost: float, show_h: bool,
-                summary: str) -> Test:
+                summary: str, algorithm: str) -> Test:
     case = solve_case(name, world, record="full")
 
     def check(observations):
@@ -86,17 +100,19 @@ def _trace_test(name: str, points: float, world, lesson_rows, cost: float, show_
 
         def table(run):
             mine, theirs = tables.student_rows(problem, run, show_h), lesson_rows()
-            marked = tables.first_difference(mine, theirs)
-            return marked, tables.render(mine, theirs, marked)
+            marked = run.departing if not run.legal else tables.first_difference(mine, theirs)
+            state = run.evidence.get("state") if run.kind in LABEL_KINDS else None
+            flagged = problem.label(tuple(state)) if state else None
+            return marked, tables.render(mine, theirs, marked, show_h, flagged)
 
-        failure, run = replayed(problem, observation, cost, "Your search departs from A*",
-                                lambda r: table(r)[1])
+        failure, run = replayed(problem, observation, cost,
+                                f"Your search departs from {algorithm}", lambda r: table(r)[1])
         if failure:
             return failure
         marked, rendered = table(run)
         same = ("Your run matches the lesson's table row for row." if marked is None else
-                f"Your run is a legal A* run; from row {marked} on it differs from the "
-                "lesson's table only by a different legal tie-break.")
+                f"Your run is a legal {algorithm} run; from row {marked} on it differs from "
+                "the lesson's table only by a different legal tie-break.")
         return passed(f"{summary} {same}{return_note(observation)}\n\n{rendered}",
                       replay=run.kind, step=run.step)
 
@@ -204,23 +220,27 @@ def _optimal_test(world) -> Test:
                 f"Optimal path on a cluttered world at resolution {resolution:g}.")
 
 
-def judge_optimal(observation: dict, world):
-    """Returned True with a valid path of optimal cost on a rubric world."""
+def judge_optimal(observation: dict, world, own_distance: bool = False):
+    """Returned True with a valid path of optimal cost on a rubric world.
+
+    ``own_distance``: the run used the student's distance (integration), so
+    a cost slip may be distance's as well as solve's.
+    """
     problem = problem_of(world)
     blocked = solve_blocked(observation)
     if blocked:
         return _blame_neighbors(blocked, observation)
     if observation.get("returned") is not True:
-        return failed(f"solve() returned {observation.get('returned')!r}, but a path from "
+        return failed(f"solve() returned {returned_text(observation)}, but a path from "
                       f"{problem.label(problem.start)} to {problem.label(problem.goal)} exists.",
-                      returned=observation.get("returned"))
+                      returned=observation.get("returned")).naming(
+            from_no_expansions(observation))
     verdict = check_path(problem, observation.get("path"), optimal_cost(world))
     verdict.message += return_note(observation)
     verdict.evidence.update(run_picture_facts(problem, observation, world))
     if not verdict.passed:
-        final = observation.get("final", {})
-        verdict.naming(from_path(verdict.evidence) or from_form(
-            problem, decode_labels(final.get("g")), decode_labels(final.get("f"))))
+        verdict.naming(from_path(verdict.evidence)
+                       or from_run(problem, observation, own_distance))
     return verdict
 
 
@@ -256,10 +276,11 @@ def _judge_no_path(observation: dict, what: str):
                 "no path existed."))
         return blocked
     if observation.get("returned") is not False:
-        return failed(f"{what}, yet solve() returned {observation.get('returned')!r}.",
+        return failed(f"{what}, yet solve() returned {returned_text(observation)}.",
                       returned=observation.get("returned"))
     if observation.get("path") is not None:
-        return failed(f"{what}; solve() returned False but `path` is not None.")
+        return failed(f"{what}; solve() returned {returned_text(observation)} but `path` is "
+                      f"not None.")
     return None
 
 
@@ -287,7 +308,7 @@ def finds_paths(witnesses, observations: list[dict]) -> Verdict | None:
 def _check_unreachable(witnesses, observations):
     verdict = _judge_no_path(observations[0], "The goal is walled off")
     return verdict or finds_paths(witnesses, observations[1:]) or passed(
-        "Returned False with path None on a walled-off goal.")
+        f"Returned {returned_text(observations[0])} with `path` None on a walled-off goal.")
 
 
 def _check_goal_blocked(witnesses, observations):
@@ -296,8 +317,9 @@ def _check_goal_blocked(witnesses, observations):
         verdict = _judge_no_path(observation, what)
         if verdict:
             return verdict
+    said = " and ".join(sorted({returned_text(o) for o in observations[:2]}))
     return finds_paths(witnesses, observations[2:]) or passed(
-        "Returned False for a goal inside an obstacle and one outside the bounds.")
+        f"Returned {said} for a goal inside an obstacle and one outside the bounds.")
 
 
 def _check_path_order(witnesses, observations):
@@ -336,11 +358,22 @@ def _check_start_is_goal(world, observations):
     path = decode_path(observation.get("path"))
     route = path if isinstance(path, str) else route_of(problem, path)[0]
     if observation.get("returned") is not True or route != [start]:
+        shown = (f"and {path}" if isinstance(path, str) else
+                 "with path [" + ", ".join(map(fmt_state, path)) + "]")
         return failed(f"With x_init == x_goal = {fmt_state(start)}, solve() must return True "
                       f"with path [{fmt_state(start)}]; it returned "
-                      f"{observation.get('returned')!r} with path "
-                      f"{path if isinstance(path, str) else list(map(fmt_state, path))}.")
+                      f"{returned_text(observation)} {shown}. {_what_it_expanded(observation)}")
     return passed("x_init == x_goal gives [x_init]." + return_note(observation))
+
+
+def _what_it_expanded(observation: dict) -> str:
+    """What the run did with a start that is the goal, in one sentence."""
+    expanded = expanded_states(observation)
+    if not expanded:
+        return "It expanded no state before returning."
+    return (f"It expanded {len(expanded)} state{'s' if len(expanded) > 1 else ''}, the first "
+            f"{fmt_state(expanded[0])}: the goal test belongs to the popped state, before its "
+            "neighbours are generated (Ch. 5).")
 
 
 def expansions_seen(observation: dict, expanded: list) -> tuple[int, str]:
@@ -372,18 +405,18 @@ def _check_efficiency(world, observations):
             reached, optimal):
         return failed(f"Efficiency counts only for a search that reaches the goal at the "
                       f"optimal cost {optimal:.4g}; this one returned "
-                      f"{observation.get('returned')!r} with g(goal) = "
+                      f"{returned_text(observation)} with g(goal) = "
                       f"{reached if isinstance(reached, float) else 'no label'}.",
-                      goal_reached=False)
+                      goal_reached=False).naming(
+            from_step_costs(problem, observation.get("final") or {}))
     expanded = [tuple(e["x"]) for e in observation.get("expansions", [])
                 if isinstance(e.get("x"), list)]
     repeated = sorted(s for s, count in Counter(expanded).items() if count > 1)
     if repeated:
         return failed(f"{fmt_state(repeated[0])} was expanded more than once "
-                      f"({len(repeated)} states in all): a closed state must be skipped "
+                      f"({len(repeated)} states in all): a state is expanded at most once "
                       "(Ch. 5).", reexpanded=len(repeated), expansions=len(expanded)).naming(
-            name_misconception("no_closed_set", f"{len(repeated)} states were expanded "
-                               "more than once."))
+            from_reexpansion(observation))
     g_star = cost_to_arrive(world)
     bound = sum(1 for v in g_star.values() if v <= optimal or close(v, optimal))
     counted, evidence = expansions_seen(observation, expanded)
@@ -404,11 +437,12 @@ def tests(w: Worlds) -> tuple[Test, ...]:
         _trace_test("trace_dijkstra_5node", 5, lesson.DIJKSTRA_WORLD,
                     tables.dijkstra_lesson_rows, lesson.DIJKSTRA_COST, show_h=False,
                     summary="The lesson's 5-node graph with h = 0 (Ch. 3) is a legal Dijkstra "
-                            "run with path S-A-B-C-G of cost 8."),
+                            "run with path S-A-B-C-G of cost 8.",
+                    algorithm="Dijkstra's algorithm (A* with h = 0)"),
         _trace_test("trace_astar_4x4", 5, lesson.ASTAR_WORLD, tables.astar_lesson_rows,
                     lesson.ASTAR_COST, show_h=True,
                     summary="The lesson's 4x4 grid, 4-connected with Manhattan h (Ch. 5), is a "
-                            "legal A* run with a path of cost 6."),
+                            "legal A* run with a path of cost 6.", algorithm="A*"),
         Test("solve.replay_8connected", GROUP, 8,
              (solve_case("replay_8connected", replay_world, record="full"),),
              partial(_check_replay, replay_world),
