@@ -12,6 +12,7 @@ import pytest
 from corpus.materialize import source_of
 from PIL import Image
 
+from autograder.feedback.priorities import Failing, Priority, fix_first
 from autograder.feedback.report import write_feedback
 from autograder.grade.records import grade_one
 from autograder.grade.submission import Submission
@@ -124,3 +125,51 @@ def test_student_text_is_escaped(tmp_path, records):
     page, _, _ = _page(tmp_path, records["script_injection"])
     assert "<script>alert(1)</script>" not in page
     assert "&lt;script&gt;" in page
+
+
+# The "Fix first" list, on hand-made records: the grouping rules one by one.
+
+FOUR = {"id": "four_connected", "title": "Only the 4 axis-aligned neighbours", "chapter": "Ch. 2"}
+BFS = {"id": "bfs_order", "title": "Breadth-first (FIFO) order that ignores costs",
+       "chapter": "Ch. 3"}
+
+
+def _test(name: str, score: float, max_score: float, misconception: dict | None = None) -> dict:
+    return {"name": name, "stub": name.split(".")[0], "score": score, "max_score": max_score,
+            "misconception": misconception}
+
+
+def test_fix_first_groups_failures_by_misconception_most_points_first():
+    record = {"tests": [
+        _test("get_neighbors.open_space", 0, 5, FOUR),
+        _test("get_neighbors.bounds_excluded", 4, 4),
+        _test("solve.replay_8connected", 2, 8, BFS),  # partial credit: 6 lost
+        _test("solve.optimal_res_1", 0, 2, BFS),
+        _test("solve.path_order", 0, 3),
+        _test("integration.hw2_simple", 0, 5),
+    ]}
+    assert fix_first(record, withheld=()) == [
+        Priority("misconception", BFS["title"], "Ch. 3", 8,
+                 (Failing("solve.replay_8connected", 6), Failing("solve.optimal_res_1", 2))),
+        Priority("misconception", FOUR["title"], "Ch. 2", 5,
+                 (Failing("get_neighbors.open_space", 5),)),
+        Priority("unnamed", "integration", None, 5, (Failing("integration.hw2_simple", 5),)),
+        Priority("unnamed", "solve", None, 3, (Failing("solve.path_order", 3),)),
+    ]  # the two 5-point entries keep rubric order
+
+
+def test_fix_first_names_nothing_for_a_withheld_test():
+    record = {"tests": [_test("solve.replay_8connected", 0, 8, BFS),
+                        _test("solve.optimal_res_1", 0, 2, BFS),
+                        _test("solve.path_order", 0, 3)]}
+    entries = fix_first(record, withheld={"solve.replay_8connected", "solve.path_order"})
+    assert entries == [
+        Priority("hidden", "solve.replay_8connected", None, 8,
+                 (Failing("solve.replay_8connected", 8),)),
+        Priority("hidden", "solve.path_order", None, 3, (Failing("solve.path_order", 3),)),
+        Priority("misconception", BFS["title"], "Ch. 3", 2, (Failing("solve.optimal_res_1", 2),)),
+    ]
+
+
+def test_fix_first_is_empty_when_everything_passed():
+    assert fix_first({"tests": [_test("distance.symmetric", 3, 3, None)]}, withheld=()) == []

@@ -1,0 +1,101 @@
+"""The "Fix first" list at the top of a feedback page.
+
+A page lists some thirty tests in rubric order, most of them passing, so a
+student's failures end up scattered down it. This list gathers the failing
+tests by the misconception the judge named for them, biggest loss first,
+so the student starts with the fix worth the most points.
+
+It says no more than the page does: a failing test with no misconception
+named is grouped with the other such tests of its stub as "no single cause
+named", and a withheld (hidden, not yet published) test appears on its own,
+by name and points only, since grouping it would reveal what it found.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Collection
+from dataclasses import dataclass
+
+NAMED, UNNAMED, HIDDEN = "misconception", "unnamed", "hidden"
+
+
+@dataclass(frozen=True)
+class Failing:
+    """One failing test in the list: its name and the points it lost."""
+
+    name: str
+    lost: float
+
+
+@dataclass(frozen=True)
+class Priority:
+    """One entry of the fix-first list.
+
+    Attributes
+    ----------
+    kind : str
+        ``"misconception"`` (tests sharing a named misconception),
+        ``"unnamed"`` (a stub's failing tests with none named) or
+        ``"hidden"`` (one withheld test).
+    title : str
+        The misconception's title, the stub's name, or the hidden test's name.
+    chapter : str or None
+        The lesson chapter of the misconception; None for the other kinds.
+    lost : float
+        Points lost by the tests of this entry together.
+    tests : tuple of Failing
+        The failing tests, in rubric order.
+    """
+
+    kind: str
+    title: str
+    chapter: str | None
+    lost: float
+    tests: tuple[Failing, ...]
+
+
+def fix_first(record: dict, withheld: Collection[str]) -> list[Priority]:
+    """The failing tests of a record grouped by cause, most points lost first.
+
+    Parameters
+    ----------
+    record : dict
+        A grading record (``grade.records.grade_one``); each of its
+        ``tests`` has ``name``, ``stub``, ``score``, ``max_score`` and
+        ``misconception`` (None or a dict with ``id``, ``title``, ``chapter``).
+    withheld : collection of str
+        Names of the tests whose details the student may not see yet.
+
+    Returns
+    -------
+    list of Priority
+        Empty when every test passed. Entries that lost as many points keep
+        the rubric order of their first test.
+    """
+    groups: dict[tuple[str, str], list[tuple[dict, float]]] = {}
+    for test in record["tests"]:
+        lost = round(test["max_score"] - test["score"], 4)
+        if lost > 0:
+            groups.setdefault(_cause(test, test["name"] in withheld), []).append((test, lost))
+    entries = [_priority(kind, failing) for (kind, _), failing in groups.items()]
+    return sorted(entries, key=lambda entry: -entry.lost)  # stable: ties stay in rubric order
+
+
+def _cause(test: dict, withheld: bool) -> tuple[str, str]:
+    """The key a failing test is grouped under."""
+    if withheld:
+        return HIDDEN, test["name"]
+    misconception = test.get("misconception")
+    if misconception:
+        return NAMED, misconception["id"]
+    return UNNAMED, test["stub"]
+
+
+def _priority(kind: str, failing: list[tuple[dict, float]]) -> Priority:
+    """The entry of one group of failing tests (all of the same cause)."""
+    first = failing[0][0]
+    named = first["misconception"] if kind == NAMED else None
+    title = named["title"] if named else first["stub" if kind == UNNAMED else "name"]
+    chapter = named["chapter"] if named else None
+    tests = tuple(Failing(test["name"], lost) for test, lost in failing)
+    return Priority(kind, title, chapter, round(sum(t.lost for t in tests), 4), tests)
