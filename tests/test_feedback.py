@@ -173,3 +173,64 @@ def test_fix_first_names_nothing_for_a_withheld_test():
 
 def test_fix_first_is_empty_when_everything_passed():
     assert fix_first({"tests": [_test("distance.symmetric", 3, 3, None)]}, withheld=()) == []
+
+
+# The "Fix first" list and the order of the sections on real pages.
+
+def _fix_first_html(page: str) -> str:
+    return page.split('id="fix-first"', 1)[1].split("</section>", 1)[0]
+
+
+def test_the_fix_first_list_links_every_failure_before_any_test(tmp_path, records):
+    record = records["four_connected"]
+    page, markdown, _ = _page(tmp_path, record)
+    failing = [t["name"] for t in record["tests"] if t["score"] < t["max_score"]]
+    listed = _fix_first_html(page)
+    assert page.index('id="fix-first"') < page.index('class="test ')
+    assert "Only the 4 axis-aligned neighbours</strong> <span class=\"chapter\">(Ch. 2)" in listed
+    assert "no single cause named" in listed
+    assert sorted(re.findall(r'href="#([^"]+)"', listed)) == sorted(failing)
+    for name in failing:
+        assert f'id="{name}"' in page  # each link has its target
+    top = markdown.split("## Fix first", 1)[1].split("\n## ", 1)[0]
+    assert "1. `integration`: 2 failing tests, no single cause named: 10 points lost" in top
+    assert "2. **Only the 4 axis-aligned neighbours** (Ch. 2): 5 points lost" in top
+    assert all(f"`{name}` (-5)" in top for name in failing)
+
+
+def test_withheld_failures_are_listed_without_their_misconception(tmp_path, records):
+    record = records["four_connected"]
+    page, markdown, _ = _page(tmp_path, record, "after_published")
+    title = "Only the 4 axis-aligned neighbours"
+    assert any((t["misconception"] or {}).get("title") == title for t in record["tests"])
+    assert title not in page and title not in markdown
+    assert "no single cause named" not in page + markdown  # nor the absence of one
+    assert "hidden test <a href=\"#get_neighbors.open_space\">" in _fix_first_html(page)
+    assert "1. hidden test `get_neighbors.open_space`: 5 points lost" in markdown
+
+
+def test_a_clean_run_has_nothing_to_fix(tmp_path, records):
+    page, markdown, _ = _page(tmp_path, records["reference"])
+    assert "Nothing to fix: every test passed." in _fix_first_html(page)
+    assert "Nothing to fix: every test passed." in markdown
+
+
+def _order_in_html(page: str, stub: str) -> list[tuple[str, bool]]:
+    """(test name, shown open) of a stub's section, in page order."""
+    section = page.split(f'<section id="stub-{stub}">', 1)[1].split("</section>", 1)[0]
+    return [(name, bool(is_open)) for name, is_open in re.findall(
+        r'<details class="test (?:pass|fail)" id="([^"]+)"( open)?>', section)]
+
+
+def test_failures_come_first_open_and_passes_are_folded(tmp_path, records):
+    record = records["bfs_order"]  # fails solve.replay_8connected, third in the rubric
+    page, markdown, _ = _page(tmp_path, record)
+    tests = [t for t in record["tests"] if t["stub"] == "solve"]
+    failed = [t["name"] for t in tests if t["score"] < t["max_score"]]
+    passed = [t["name"] for t in tests if t["score"] >= t["max_score"]]
+    assert failed + passed != [t["name"] for t in tests]  # the page does reorder
+    expected = [(name, True) for name in failed] + [(name, False) for name in passed]
+    assert _order_in_html(page, "solve") == expected
+    headings = re.findall(r"^### (?:PASS|FAIL) `(solve\.[^`]+)`", markdown, re.M)
+    assert headings == failed + passed
+    assert "<script" not in page

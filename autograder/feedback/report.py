@@ -4,6 +4,11 @@ The page is one self-contained file (pictures embedded as base64 PNG, no
 scripts, no external assets), readable from disk without a server. The
 markdown holds the same text and links the pictures saved beside it.
 
+Both open with the "Fix first" list (``priorities.fix_first``), and each
+stub's section lists its failures before its passes. On the page a passing
+test is folded in a closed ``<details>`` and a failure is open, so the
+page reads as the list of what went wrong without any script.
+
 Visibility: with ``after_published``, hidden tests show only their name,
 points and pass/fail until grades are published; the Gradescope
 results.json carries the matching ``visibility`` field.
@@ -23,6 +28,7 @@ from autograder.judge.rubric import GROUPS
 from autograder.judge.worlds import by_name
 
 from .pictures import run_picture
+from .priorities import fix_first
 
 VISIBILITIES = ("visible", "after_published")
 ALWAYS_PICTURED = "integration.hw2_simple"
@@ -88,14 +94,52 @@ def stub_rows(record: dict) -> list[dict]:
     return rows
 
 
+def failures_first(shown: list[Shown]) -> list[Shown]:
+    """The tests with every failure ahead of the passes, otherwise in rubric order.
+
+    Within a stub's section the student reads what to fix before what is done.
+
+    Parameters
+    ----------
+    shown : list of Shown
+        The tests in rubric order (``shown_tests``).
+
+    Returns
+    -------
+    list of Shown
+        The same tests, failures first; the sort is stable.
+    """
+    return sorted(shown, key=lambda item: item.passed)
+
+
+def points(value: float) -> str:
+    """A number of points as the pages write it.
+
+    Parameters
+    ----------
+    value : float
+        The points.
+
+    Returns
+    -------
+    str
+        For example "1 point", "2.5 points".
+    """
+    return f"{value:g} point" + ("" if value == 1 else "s")
+
+
+_templates.filters["points"] = points
+
+
 def feedback_files(record: dict, visibility: str = "visible") -> dict[str, bytes]:
     """feedback.md, feedback.html and img/*.png of one student, by relative path."""
     if visibility not in VISIBILITIES:
         raise ValueError(f"visibility must be one of {VISIBILITIES}, got {visibility!r}")
     shown = shown_tests(record, visibility)
     pictures = pictures_for(record, shown)
-    context = {"record": record, "stubs": stub_rows(record), "tests": shown,
-               "groups": GROUPS, "visibility": visibility}
+    withheld = {item.name for item in shown if item.withheld}
+    context = {"record": record, "stubs": stub_rows(record), "tests": failures_first(shown),
+               "fix_first": fix_first(record, withheld), "visibility": visibility}
     markdown = _templates.get_template("feedback.md.j2").render(**context)
     html = _templates.get_template("feedback.html.j2").render(
         **context, markdown=_markdown, image=lambda name: _data_uri(pictures[name]))
