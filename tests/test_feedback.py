@@ -19,7 +19,8 @@ from autograder.grade.submission import Submission
 from autograder.sandbox.limits import Limits
 from autograder.sandbox.pool import ServerPool
 
-NAMES = ("reference", "four_connected", "own_tie_break", "bfs_order", "script_injection")
+NAMES = ("reference", "four_connected", "own_tie_break", "bfs_order", "script_injection",
+         "syntax_error")
 REFERENCE = Path(__file__).resolve().parents[1] / "solutions" / "P1_astar.py"
 INJECTION = 'raise ValueError("<script>alert(1)</script>")'
 
@@ -136,7 +137,7 @@ BFS = {"id": "bfs_order", "title": "Breadth-first (FIFO) order that ignores cost
 
 def _test(name: str, score: float, max_score: float, misconception: dict | None = None) -> dict:
     return {"name": name, "stub": name.split(".")[0], "score": score, "max_score": max_score,
-            "misconception": misconception}
+            "output": f"What {name} found.", "misconception": misconception}
 
 
 def test_fix_first_groups_failures_by_misconception_most_points_first():
@@ -169,6 +170,18 @@ def test_fix_first_names_nothing_for_a_withheld_test():
         Priority("hidden", "solve.path_order", None, 3, (Failing("solve.path_order", 3),)),
         Priority("misconception", BFS["title"], "Ch. 3", 2, (Failing("solve.optimal_res_1", 2),)),
     ]
+
+
+def test_fix_first_gives_the_one_cause_when_no_test_could_run():
+    message = "P1_astar.py has a syntax error (SyntaxError: line 3: invalid syntax)."
+    tests = [_test("is_free.inside", 0, 2), _test("solve.path_order", 0, 3)]
+    record = {"message": message,
+              "tests": [{**test, "output": f"Not graded: {message}"} for test in tests]}
+    assert fix_first(record, withheld={"solve.path_order"}) == [
+        Priority("ungraded", message.rstrip("."), None, 5,
+                 (Failing("is_free.inside", 2), Failing("solve.path_order", 3)))]
+    record["tests"][0]["output"] = "Not graded: is_free is missing."  # two causes now
+    assert [entry.kind for entry in fix_first(record, withheld=())] == ["unnamed", "unnamed"]
 
 
 def test_fix_first_is_empty_when_everything_passed():
@@ -213,6 +226,16 @@ def test_a_clean_run_has_nothing_to_fix(tmp_path, records):
     page, markdown, _ = _page(tmp_path, records["reference"])
     assert "Nothing to fix: every test passed." in _fix_first_html(page)
     assert "Nothing to fix: every test passed." in markdown
+
+
+def test_a_file_that_does_not_load_has_one_thing_to_fix(tmp_path, records):
+    record = records["syntax_error"]
+    page, markdown, _ = _page(tmp_path, record)
+    listed = _fix_first_html(page)
+    assert listed.count("<li>") == 1 and "href=" not in listed
+    assert "Nothing was graded:</strong> P1_astar.py has a syntax error" in listed
+    assert f"All {len(record['tests'])} tests failed for that reason" in listed
+    assert "1. **Nothing was graded:** P1_astar.py has a syntax error" in markdown
 
 
 def _order_in_html(page: str, stub: str) -> list[tuple[str, bool]]:

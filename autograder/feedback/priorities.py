@@ -9,6 +9,8 @@ It says no more than the page does: a failing test with no misconception
 named is grouped with the other such tests of its stub as "no single cause
 named", and a withheld (hidden, not yet published) test appears on its own,
 by name and points only, since grouping it would reveal what it found.
+When no test could run (a syntax error, no file), the list is that one
+cause, in the words of the record's message, shown above it on the page.
 """
 
 from __future__ import annotations
@@ -16,7 +18,8 @@ from __future__ import annotations
 from collections.abc import Collection
 from dataclasses import dataclass
 
-NAMED, UNNAMED, HIDDEN = "misconception", "unnamed", "hidden"
+NAMED, UNNAMED, HIDDEN, UNGRADED = "misconception", "unnamed", "hidden", "ungraded"
+NOT_GRADED = "Not graded:"  # how the judge starts a test it could not run at all
 
 
 @dataclass(frozen=True)
@@ -35,10 +38,12 @@ class Priority:
     ----------
     kind : str
         ``"misconception"`` (tests sharing a named misconception),
-        ``"unnamed"`` (a stub's failing tests with none named) or
-        ``"hidden"`` (one withheld test).
+        ``"unnamed"`` (a stub's failing tests with none named),
+        ``"hidden"`` (one withheld test) or ``"ungraded"`` (every test, none
+        of which could run).
     title : str
-        The misconception's title, the stub's name, or the hidden test's name.
+        The misconception's title, the stub's name, the hidden test's name,
+        or for ``"ungraded"`` the record's message.
     chapter : str or None
         The lesson chapter of the misconception; None for the other kinds.
     lost : float
@@ -60,9 +65,10 @@ def fix_first(record: dict, withheld: Collection[str]) -> list[Priority]:
     Parameters
     ----------
     record : dict
-        A grading record (``grade.records.grade_one``); each of its
-        ``tests`` has ``name``, ``stub``, ``score``, ``max_score`` and
-        ``misconception`` (None or a dict with ``id``, ``title``, ``chapter``).
+        A grading record (``grade.records.grade_one``): its ``message``, and
+        its ``tests``, each with ``name``, ``stub``, ``score``, ``max_score``,
+        ``output`` and ``misconception`` (None or a dict with ``id``,
+        ``title``, ``chapter``).
     withheld : collection of str
         Names of the tests whose details the student may not see yet.
 
@@ -72,13 +78,25 @@ def fix_first(record: dict, withheld: Collection[str]) -> list[Priority]:
         Empty when every test passed. Entries that lost as many points keep
         the rubric order of their first test.
     """
+    failing = [(test, round(test["max_score"] - test["score"], 4)) for test in record["tests"]]
+    failing = [(test, lost) for test, lost in failing if lost > 0]
+    if failing and _nothing_ran(record["tests"]):
+        return [_priority(UNGRADED, failing, record["message"].rstrip("."))]
     groups: dict[tuple[str, str], list[tuple[dict, float]]] = {}
-    for test in record["tests"]:
-        lost = round(test["max_score"] - test["score"], 4)
-        if lost > 0:
-            groups.setdefault(_cause(test, test["name"] in withheld), []).append((test, lost))
-    entries = [_priority(kind, failing) for (kind, _), failing in groups.items()]
+    for test, lost in failing:
+        groups.setdefault(_cause(test, test["name"] in withheld), []).append((test, lost))
+    entries = [_priority(kind, tests) for (kind, _), tests in groups.items()]
     return sorted(entries, key=lambda entry: -entry.lost)  # stable: ties stay in rubric order
+
+
+def _nothing_ran(tests: list[dict]) -> bool:
+    """Whether every test failed, unrun, for one and the same reason.
+
+    Then one cause explains all of them, and the record's message names it:
+    thirty links saying the same would bury it.
+    """
+    outputs = {test["output"] for test in tests}
+    return len(outputs) == 1 and outputs.pop().startswith(NOT_GRADED)
 
 
 def _cause(test: dict, withheld: bool) -> tuple[str, str]:
@@ -91,11 +109,12 @@ def _cause(test: dict, withheld: bool) -> tuple[str, str]:
     return UNNAMED, test["stub"]
 
 
-def _priority(kind: str, failing: list[tuple[dict, float]]) -> Priority:
+def _priority(kind: str, failing: list[tuple[dict, float]], message: str = "") -> Priority:
     """The entry of one group of failing tests (all of the same cause)."""
     first = failing[0][0]
     named = first["misconception"] if kind == NAMED else None
-    title = named["title"] if named else first["stub" if kind == UNNAMED else "name"]
+    titles = {UNNAMED: first["stub"], HIDDEN: first["name"], UNGRADED: message}
+    title = named["title"] if named else titles[kind]
     chapter = named["chapter"] if named else None
     tests = tuple(Failing(test["name"], lost) for test, lost in failing)
     return Priority(kind, title, chapter, round(sum(t.lost for t in tests), 4), tests)
