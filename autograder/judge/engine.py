@@ -125,8 +125,9 @@ def _assemble(student: str, tests, outcomes: dict[str, RunOutcome]) -> Submissio
         results.append(_judge(test, outcome, load_error, gates.get(test.stub)))
         if outcome is not None and last_of_group[test.stub] == test.name:
             outcome.release()  # the group is judged: its observations are not kept
-    _settle_integration_candidates(results, gates)
-    _point_integration_at_stubs(results)
+    if not load_error:  # nothing ran: there is no stub to point at
+        _settle_integration_candidates(results, gates)
+        _point_integration_at_stubs(results)
     status, message = _status(load_error, outcomes, results)
     return SubmissionResult(student, status, message, results, notes)
 
@@ -171,8 +172,7 @@ def _point_integration_at_stubs(results: list[TestResult]) -> None:
             failing.setdefault(result.stub, []).append(result.name)
     if not failing:
         return
-    listed = "; ".join(f"`{stub}` ({', '.join(f'`{n}`' for n in names)})"
-                       for stub, names in failing.items())
+    listed = ", ".join(f"`{stub}` ({len(names)} failing)" for stub, names in failing.items())
     for result in results:
         if result.stub == "integration" and result.score < result.max_score:
             result.output += (f"\n\nIntegration runs all four of your stubs together, and "
