@@ -8,6 +8,7 @@ and the correct variants must get full marks with nothing named.
 
 from __future__ import annotations
 
+import re
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -17,6 +18,7 @@ from corpus.variants import RUBRIC, VARIANTS
 
 from autograder.grade.records import record_of
 from autograder.grade.submission import Submission
+from autograder.judge.checks.common import fmt_state, fmt_value, returned_text
 from autograder.judge.engine import grade_source
 from autograder.judge.misconceptions import CATALOGUE, candidates
 from autograder.judge.rubric import all_tests
@@ -32,13 +34,87 @@ BROKEN_STATUS = {
 
 
 @pytest.fixture(scope="module")
-def graded():
-    """Every variant's SubmissionResult, graded in one parallel batch."""
+def graded_and_returned():
+    """Every variant's SubmissionResult, and every value its stubs returned.
+
+    The returned values are read from the observations as the probe sent
+    them, before the judge sees them.
+    """
+    returned = {name: set() for name in VARIANTS}
     with ServerPool(2) as pool, ThreadPoolExecutor(2) as threads:
         def grade(name):
-            return name, grade_source(name, source_of(name).encode(), runner=pool.run)
+            def run(source, request, limits):
+                outcome = pool.run(source, request, limits)
+                for observation in outcome.observations.values():
+                    returned[name] |= returned_values(observation)
+                return outcome
 
-        return dict(threads.map(grade, VARIANTS))
+            return name, grade_source(name, source_of(name).encode(), runner=run)
+
+        return dict(threads.map(grade, VARIANTS)), returned
+
+
+@pytest.fixture(scope="module")
+def graded(graded_and_returned):
+    return graded_and_returned[0]
+
+
+def returned_values(observation: dict) -> set[str]:
+    """Each value an observation holds as returned, written as feedback quotes it."""
+    values = set()
+    for result in observation.get("results", []):
+        value = result.get("value")
+        items = value if isinstance(value, list) else [value]
+        values |= {fmt_value(v) if not isinstance(v, list) else fmt_state(v) for v in items}
+        values.add(fmt_value(value))
+    if "returned" in observation:
+        values.add(returned_text(observation))
+    return values
+
+
+# "returned X" with X a bool, None, a number, a state or "a <type> (taken as ...)".
+QUOTED = re.compile(r"returned (True|False|None|a \w+ \(taken as (?:True|False)\)"
+                    r"|-?\d[\d.e+-]*|\([^()]*\))")
+
+
+def test_every_value_quoted_as_returned_was_returned(graded_and_returned):
+    results, returned = graded_and_returned
+    for name, result in results.items():
+        for test in result.tests:
+            for quoted in QUOTED.findall(test.output):
+                assert _among(quoted, returned[name]), (name, test.name, quoted)
+
+
+def _among(quoted: str, values: set[str]) -> bool:
+    """True if ``quoted`` is one of ``values`` (numbers and states compared as numbers)."""
+    return quoted in values or any(_same_numbers(quoted, v) for v in values)
+
+
+def _same_numbers(a: str, b: str) -> bool:
+    numbers_a, numbers_b = _numbers(a), _numbers(b)
+    return bool(numbers_a) and len(numbers_a) == len(numbers_b) and all(
+        abs(x - y) <= 1e-4 * max(1.0, abs(x)) for x, y in zip(numbers_a, numbers_b, strict=False))
+
+
+def _numbers(text: str) -> list[float]:
+    """The numbers of a number or a state written ``(x, y)``; [] for anything else."""
+    if not re.fullmatch(r"\(?-?[\d.e+-]+(, -?[\d.e+-]+)?\)?", text):
+        return []
+    try:
+        return [float(part) for part in text.strip("()").split(", ")]
+    except ValueError:
+        return []
+
+
+# A sentence that starts in lower case after a full stop (a code span may start one).
+LOWER_AFTER_STOP = re.compile(r"[a-z0-9)]\. +([a-z]\w*)")
+
+
+def test_every_sentence_of_feedback_starts_with_a_capital(graded):
+    for name, result in graded.items():
+        for test in result.tests:
+            prose = re.sub(r"```.*?```|`[^`]*`", "Code", test.output, flags=re.S)
+            assert not LOWER_AFTER_STOP.findall(prose), (name, test.name, prose)
 
 
 def failed_tests(result) -> set[str]:

@@ -23,6 +23,7 @@ from .gates import CALL_GROUPS, constant_answer
 from .misconceptions import STUB_OF, describe
 from .misconceptions import name as name_misconception
 from .rubric import GROUPS, Test, all_tests, cases_of
+from .snippets import rerun_snippet
 from .verdict import Verdict, failed
 
 Runner = Callable[[bytes, dict, Limits], RunOutcome]
@@ -214,6 +215,9 @@ def _judge(test: Test, outcome: RunOutcome | None, load_error: dict | None,
     output = verdict.message
     if verdict.misconception:
         output += "\n\n" + describe(verdict.misconception)
+    if score < test.points and not load_error and test.cases:
+        snippet = rerun_snippet(test.cases[0])
+        output += "\n\n" + snippet if snippet else ""
     return TestResult(test.name, test.stub, score, test.points, output, test.hidden,
                       verdict.evidence, verdict.misconception)
 
@@ -267,7 +271,7 @@ def _endless_on_failure(case, failure: dict, outcome: RunOutcome) -> dict | None
     finished = [o for o in outcome.observations.values() if o.get("returned") is True]
     if not finished:
         return None  # every solve misbehaves: the evidence does not single out failure
-    return name_misconception("unreachable_loop", "solve() ran past its budget on a world "
+    return name_misconception("unreachable_loop", "Your solve() ran past its budget on a world "
                               "whose goal cannot be reached, while it finished where a path "
                               "exists.")
 

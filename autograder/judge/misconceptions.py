@@ -35,7 +35,7 @@ _ALL = (
                   "A diagonal step across a cell is sqrt(2) long; charging 1 makes zigzags "
                   "look as cheap as straight runs."),
     Misconception("squared_distance", "Squared distance instead of distance", "Ch. 2",
-                  "sqrt(dx^2 + dy^2) is the length; without the square root costs do not add "
+                  "The length is sqrt(dx^2 + dy^2); without the square root costs do not add "
                   "up along a path."),
     Misconception("manhattan_distance", "Manhattan length as the edge cost", "Ch. 2",
                   "The handout's cost is Euclidean: a diagonal step costs sqrt(2), not 2."),
@@ -69,8 +69,8 @@ _ALL = (
                   "When a cheaper route to a state is found its parent must change too, "
                   "or the path is rebuilt along the old, dearer route."),
     Misconception("f_not_updated", "est_cost_through (f) not updated when g improves",
-                  "Ch. 3 / Ch. 5", "f = g + h must follow every correction of g, or the "
-                  "state keeps its old priority."),
+                  "Ch. 3 / Ch. 5", "The f label must follow every correction of g "
+                  "(f = g + h), or the state keeps its old priority."),
     Misconception("goal_test_on_push", "Goal tested when generated, not when popped",
                   "Ch. 5 / Ch. 6", "A* may only stop when the goal has the lowest f; a "
                   "goal reached first is not necessarily reached cheapest."),
@@ -150,5 +150,5 @@ def describe(record: dict) -> str:
     """Markdown paragraph naming the misconception for the student."""
     lead = ("Likely misconception, one of two" if record.get("candidates")
             else "Likely misconception")
-    return (f"**{lead}: {record['title']}** ({record['chapter']}). "
-            f"{record['evidence']} {record['lesson']}")
+    return (f"**{lead}: {record['title']}** ({record['chapter']} of the lesson, in your "
+            f"LESSON.md). {record['evidence']} {record['lesson']}")

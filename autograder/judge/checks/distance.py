@@ -99,7 +99,7 @@ def _length_form(values: list) -> dict | None:
         if all(_close(v, length(b[0] - a[0], b[1] - a[1]))
                for (a, b, _), v in zip(FIXED_PAIRS, values, strict=True)):
             return name_misconception(misconception,
-                                      f"Every value you returned equals {text}, e.g. "
+                                      f"Every value you returned equals {text}, for example "
                                       f"distance((0, 0), (1, 1)) = {values[2]:g}.")
     return None
 

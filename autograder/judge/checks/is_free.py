@@ -114,7 +114,7 @@ def _check_own_ends(w: Worlds, observations):
                      f"solve() relies on that to report failure.\n\n{listing(wrong)}",
                      wrong=len(wrong))
     if special == len(wrong) == 2 * len(OWN_ENDS):
-        verdict.naming(name_misconception("start_goal_special", "is_free returned True for "
+        verdict.naming(name_misconception("start_goal_special", "Your is_free returned True for "
                                           "x_init and x_goal in both worlds and False for "
                                           "states like them."))
     return verdict

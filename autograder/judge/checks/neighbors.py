@@ -161,7 +161,7 @@ def _unfree(world, calls) -> dict | None:
         bad = [s for s in returned if not world.is_free(s)]
         if bad:
             return name_misconception(
-                "unfree_neighbors", f"get_neighbors({fmt_state(x)}) returned "
+                "unfree_neighbors", f"`get_neighbors({fmt_state(x)})` returned "
                 f"{fmt_state(bad[0])}, which is not free.")
     return None
 
@@ -172,7 +172,7 @@ def _drift(world, calls) -> dict | None:
             snapped = world.snap(s)
             if s != snapped and max(abs(s[0] - snapped[0]), abs(s[1] - snapped[1])) < 1e-9:
                 return name_misconception(
-                    "float_drift", f"get_neighbors({fmt_state(x)}) returned ({s[0]!r}, "
+                    "float_drift", f"`get_neighbors({fmt_state(x)})` returned ({s[0]!r}, "
                     f"{s[1]!r}), a rounding error away from the grid state "
                     f"({snapped[0]!r}, {snapped[1]!r}).")
     return None
@@ -194,7 +194,7 @@ def _unit_steps(world, calls) -> dict | None:
         if {abs(round(s[0] - x[0], 9)), abs(round(s[1] - x[1], 9))} - {0.0, 1.0}:
             return None
     x, s = off[0]
-    return name_misconception("resolution_ignored", f"get_neighbors({fmt_state(x)}) returned "
+    return name_misconception("resolution_ignored", f"`get_neighbors({fmt_state(x)})` returned "
                               f"{fmt_state(s)}: every neighbour off the grid is a whole unit "
                               f"away, on a grid of resolution {resolution:g}.")
 
@@ -202,7 +202,7 @@ def _unit_steps(world, calls) -> dict | None:
 def _itself(world, calls) -> dict | None:
     for x, returned in calls:
         if x in returned:
-            return name_misconception("self_neighbor", f"get_neighbors({fmt_state(x)}) "
+            return name_misconception("self_neighbor", f"`get_neighbors({fmt_state(x)})` "
                                       f"returned {fmt_state(x)} itself.")
     return None
 

@@ -272,7 +272,7 @@ def _judge_no_path(observation: dict, what: str):
         if blocked.evidence.get("raised") not in (None, "NotImplementedError",
                                                   "ExpansionLimit"):
             blocked.naming(name_misconception(
-                "unreachable_exception", f"solve() raised {blocked.evidence['raised']} when "
+                "unreachable_exception", f"Your solve() raised {blocked.evidence['raised']} when "
                 "no path existed."))
         return blocked
     if observation.get("returned") is not False:
