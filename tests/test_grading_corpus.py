@@ -333,3 +333,21 @@ def test_the_public_checks_catch_what_the_instructor_guide_says(public):
     for name, variant in VARIANTS.items():
         if variant.kind == "correct" and name not in RUNS_ITS_OWN_CONSTRUCTOR:
             assert all(public[name].values()), name
+
+
+def test_every_failed_trace_table_marks_a_row_of_the_students_run(graded):
+    # The arrow points at the student's departing row, never at a row only
+    # the lesson's table has.
+    checked = 0
+    for name, result in graded.items():
+        for test in result.tests:
+            kind = test.evidence.get("replay")
+            if (not test.name.startswith("solve.trace_") or test.score == test.max_score
+                    or kind in (None, "no_observation")):
+                continue
+            marked = [line for line in test.output.splitlines() if line.startswith("| -> |")]
+            assert len(marked) == 1, (name, test.name)
+            you_popped = marked[0].split("|")[3].strip()
+            assert you_popped != "-", (name, test.name, marked[0])
+            checked += 1
+    assert checked >= 20  # the corpus has 25 such tables

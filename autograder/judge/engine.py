@@ -126,9 +126,10 @@ def _assemble(student: str, tests, outcomes: dict[str, RunOutcome]) -> Submissio
         results.append(_judge(test, outcome, load_error, gates.get(test.stub)))
         if outcome is not None and last_of_group[test.stub] == test.name:
             outcome.release()  # the group is judged: its observations are not kept
-    if not load_error:  # nothing ran: there is no stub to point at
+    if not load_error:  # nothing ran: there is no stub to point at, no case to rerun
         _settle_integration_candidates(results, gates)
         _point_integration_at_stubs(results)
+        _add_rerun_snippets(tests, results)
     status, message = _status(load_error, outcomes, results)
     return SubmissionResult(student, status, message, results, notes)
 
@@ -159,6 +160,14 @@ def _settle_integration_candidates(results: list[TestResult], gates: dict) -> No
             result.output = result.output.replace(old, "\n\n" + describe(settled)
                                                   if settled else "")
             result.misconception = settled
+
+
+def _add_rerun_snippets(tests, results: list[TestResult]) -> None:
+    """End each failed test's message with the code that reruns its first case."""
+    for test, result in zip(tests, results, strict=True):
+        snippet = rerun_snippet(test.cases[0]) if test.cases else ""
+        if result.score < result.max_score and snippet:
+            result.output += "\n\n" + snippet
 
 
 def _point_integration_at_stubs(results: list[TestResult]) -> None:
@@ -215,9 +224,6 @@ def _judge(test: Test, outcome: RunOutcome | None, load_error: dict | None,
     output = verdict.message
     if verdict.misconception:
         output += "\n\n" + describe(verdict.misconception)
-    if score < test.points and not load_error and test.cases:
-        snippet = rerun_snippet(test.cases[0])
-        output += "\n\n" + snippet if snippet else ""
     return TestResult(test.name, test.stub, score, test.points, output, test.hidden,
                       verdict.evidence, verdict.misconception)
 
