@@ -159,11 +159,24 @@ def _route_cost(problem: Problem, s: State, parent: dict) -> tuple[int, float] |
     return (moves, cost) if moves else None
 
 
+def from_parents(problem: Problem, snap: dict) -> dict | None:
+    """parent_not_updated when came_from leads along a dearer route than g says."""
+    g = {s: v for s, v in decode_labels(snap.get("g")).items() if isinstance(v, float)}
+    parent = decode_labels(snap.get("parent"))
+    for s, label in g.items():
+        route = _route_cost(problem, s, parent) if s != problem.start else None
+        if route and route[1] > label and not close(route[1], label):
+            return name("parent_not_updated", f"In your run g({problem.label(s) or fmt_state(s)})"
+                        f" = {label:g}, but following came_from back to the start costs "
+                        f"{route[1]:g}.")
+    return None
+
+
 def from_run(problem: Problem, observation: dict, own_distance: bool = False) -> dict | None:
     """What the final labels of a run whose result was wrong show, if anything."""
     final = observation.get("final") if isinstance(observation.get("final"), dict) else {}
     return (from_no_expansions(observation) or from_reexpansion(observation)
-            or from_step_costs(problem, final, own_distance)
+            or from_step_costs(problem, final, own_distance) or from_parents(problem, final)
             or from_form(problem, decode_labels(final.get("g")), decode_labels(final.get("f"))))
 
 
