@@ -6,6 +6,7 @@ import argparse
 import ast
 import importlib.util
 import json
+import re
 import shutil
 import sys
 import textwrap
@@ -13,6 +14,7 @@ from pathlib import Path
 
 import pytest
 
+from autograder.judge import lesson
 from autograder.release import command, markers
 from autograder.release.build import Layout
 from autograder.release.markers import MarkerError
@@ -69,7 +71,8 @@ def test_the_release_is_every_source_file(tmp_path):
     fresh = build_into(tmp_path)
     source_names = set(tree(SOLUTIONS))
     assert set(tree(fresh.out)) == source_names
-    for name in source_names - {"P1_astar.py"}:
+    # P1_astar.py is stubbed and LESSON.md has its tables filled in; the rest is copied.
+    for name in source_names - {"P1_astar.py", "LESSON.md"}:
         assert (fresh.out / name).read_bytes() == (SOLUTIONS / name).read_bytes(), name
 
 
@@ -194,6 +197,104 @@ def test_canonical_functions_run_on_their_own():
     assert planner.is_free((4, 0)) and not planner.is_free((4.5, 0))
     assert len(planner.get_neighbors((2, 2))) == 8
     assert len(planner.get_neighbors((0, 0))) == 3
+
+
+# -- LESSON.md: the lesson's tables, from the judge's transcription ---------------
+
+def markdown_table(text: str, header: str) -> list[list[str]]:
+    """The cells of the Markdown table of ``text`` whose header row starts with ``header``."""
+    lines = text.splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith(header))
+    rows = []
+    for line in lines[start + 2:]:
+        if not line.startswith("|"):
+            break
+        rows.append([cell.strip() for cell in line.strip().strip("|").split("|")])
+    return rows
+
+
+def _numbers(text: str) -> dict[str, float]:
+    """``S=0 A=2`` or ``{A:2, B:5}`` as {name: number}."""
+    return {name: float(value) for name, value in re.findall(r"(\w+)[=:](\d+)", text)}
+
+
+def _cells(text: str) -> dict[tuple[int, int], tuple[int, int, int]]:
+    """``(1,0)(1,5,6), (0,1)(1,5,6)`` as {cell: (g, h, f)}."""
+    found = re.findall(r"\((\d+),(\d+)\)\((\d+),(\d+),(\d+)\)", text)
+    return {(int(x), int(y)): (int(g), int(h), int(f)) for x, y, g, h, f in found}
+
+
+LESSON_PAGE = ASSIGNMENT / "LESSON.md"
+
+
+def test_the_lesson_pages_graph_and_dijkstra_table_are_the_judges():
+    text = LESSON_PAGE.read_text()
+    edges = markdown_table(text, "| edge | cost |")
+    assert [(*e.split("–"), float(c)) for e, c in edges] == list(lesson.DIJKSTRA_WORLD.edges)
+    rows = markdown_table(text, "| step | popped (its g) |")
+    assert rows[0] == ["0", "(init)", "S=0", "{S:0}"]
+    for (step, popped, g_after, frontier), expected in zip(rows[1:], lesson.DIJKSTRA_TABLE,
+                                                           strict=True):
+        assert int(step) == expected["step"]
+        assert popped == f"{expected['pop']} (g={expected['g_pop']})"
+        assert _numbers(g_after) == expected["g_after"]
+        assert _numbers(frontier) == expected["frontier_after"]
+    assert "goal popped: done" in rows[-1][3]
+    assert ("Labels corrected on the way: B 5 → 3 (step 2), C 9 → 6 (step 3), G 9 → 8 "
+            "(step 4). Path S → A → B → C → G, cost 8.") in text
+
+
+def test_the_lesson_pages_grid_and_astar_table_are_the_judges():
+    text = LESSON_PAGE.read_text()
+    world = lesson.ASTAR_WORLD
+    assert ("start **(0,0)**, goal **(3,3)**; blocked: (1,1) and (2,1). 4-connected"
+            in text)
+    assert (world.start, world.goal, sorted(world.blocked)) == ((0, 0), (3, 3),
+                                                                [(1, 1), (2, 1)])
+    rows = markdown_table(text, "| iteration |")
+    assert len(rows) == len(lesson.ASTAR_TABLE)
+    closed = []
+    for (iteration, popped, open_after, closed_after), expected in zip(
+            rows, lesson.ASTAR_TABLE, strict=True):
+        assert int(iteration) == expected["iter"]
+        if expected["pop"] is None:
+            assert popped == "(init)"
+        else:
+            assert popped.startswith("({},{}) f=".format(*expected["pop"]))
+            closed.append(expected["pop"])
+        if expected["open_after"] is None:
+            assert open_after == "goal popped: done"
+        else:
+            assert _cells(open_after) == expected["open_after"]
+            assert re.findall(r"\((\d),(\d)\)", closed_after) == [
+                (str(x), str(y)) for x, y in closed]
+    # Every cell the lesson pops has f = 6 (Chapter 5).
+    assert all(row[1].endswith("f=6") for row in rows[1:])
+    assert "Path (0,0) → (1,0) → (2,0) → (3,0) → (3,1) → (3,2) → (3,3), cost 6" in text
+    assert "(0,1) is never expanded" in text
+
+
+def test_the_lesson_page_source_holds_placeholders_and_the_release_none():
+    source = (SOLUTIONS / "LESSON.md").read_text()
+    assert re.findall(r"^<!-- lesson: (\w+) -->$", source, re.MULTILINE) == [
+        "graph", "dijkstra", "grid", "astar"]
+    assert "<!-- lesson:" not in LESSON_PAGE.read_text()
+
+
+@pytest.mark.parametrize(("placeholder", "words"), [
+    ("<!-- lesson: bfs -->", "no lesson table called 'bfs'"),
+    ("", "no lesson placeholder"),
+])
+def test_a_lesson_page_without_its_tables_stops_the_build(tmp_path, capsys, placeholder, words):
+    source = tmp_path / "solutions"
+    shutil.copytree(SOLUTIONS, source, ignore=shutil.ignore_patterns(*CACHES))
+    page = source / "LESSON.md"
+    text = re.sub(r"^<!-- lesson: \w+ -->$", "", page.read_text(), flags=re.MULTILINE)
+    page.write_text(text + placeholder + "\n")
+    assert run_release("--source", str(source), "--out", str(tmp_path / "out"),
+                       "--resources", str(tmp_path / "res")) == 2
+    assert words in capsys.readouterr().err
+    assert not (tmp_path / "out").exists()
 
 
 # -- marker parsing --------------------------------------------------------------

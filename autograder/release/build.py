@@ -9,6 +9,9 @@ Outputs
 -------
 ``<out>/P1_astar.py``
     The reference with each solution region replaced by a stub.
+``<out>/LESSON.md``
+    The source's page with its lesson tables filled in from the judge's
+    transcription of the lesson (:mod:`.lesson_page`).
 ``<out>/<every other file of the source>``
     Copied byte for byte.
 ``<resources>/given/P1_astar.py``, ``<resources>/given/utils.py``
@@ -26,10 +29,12 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
-from . import markers
+from . import lesson_page, markers
 
 STUBBED = "P1_astar.py"
 HELPERS = "utils.py"
+# Release files rendered from their source text rather than copied.
+RENDERED = {"LESSON.md": lesson_page.render}
 STUBS = ("is_free", "distance", "get_neighbors", "solve")
 # The grader grades one stub with the kit's versions of the others. solve is
 # never among them: the reference search must not leave the repo.
@@ -101,11 +106,20 @@ def plan_release(layout: Layout) -> Plan:
 
 
 def _student_files(layout: Layout, sources: list[Path], skeleton: bytes) -> Plan:
-    return {
-        layout.out / relative:
-            skeleton if relative == Path(STUBBED) else (layout.source / relative).read_bytes()
-        for relative in sources
-    }
+    return {layout.out / relative: _student_file(layout, relative, skeleton)
+            for relative in sources}
+
+
+def _student_file(layout: Layout, relative: Path, skeleton: bytes) -> bytes:
+    if relative == Path(STUBBED):
+        return skeleton
+    render = RENDERED.get(relative.as_posix())
+    if render is None:
+        return (layout.source / relative).read_bytes()
+    try:
+        return render(_text(layout.source / relative), str(layout.source / relative)).encode()
+    except lesson_page.TemplateError as error:
+        raise ReleaseError(str(error)) from error
 
 
 def _grader_files(layout: Layout, reference: str, name: str, skeleton: bytes,
