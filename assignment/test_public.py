@@ -7,12 +7,17 @@ Run them from this folder with::
 They are a small sample of what is graded, meant to catch the common slips
 early. Passing them does not mean your planner is right: the graded checks
 are more numerous and are not shown here.
+
+The two lesson checks run your solve() on the lesson's worked examples
+(LESSON.md) through lesson.py; run ``python3 lesson.py`` to see your run
+beside the lesson's tables.
 """
 
 import math
 import warnings
 from itertools import pairwise
 
+import lesson
 import pytest
 from P1_astar import AStar, DetOccupancyGrid2D
 
@@ -142,6 +147,29 @@ def _check_shortest_path(astar, x_init, x_goal, obstacles, width, height, optima
         "or a state whose g, f and parent are not all updated when a cheaper route to it "
         "is found)"
     )
+
+
+def test_lesson_dijkstra_trace():
+    _check_lesson_trace(lesson.dijkstra_planner)
+
+
+def test_lesson_astar_trace():
+    _check_lesson_trace(lesson.astar_planner)
+
+
+def _check_lesson_trace(make_planner):
+    """solve() on a worked example of the lesson is a legal A* run with the lesson's cost.
+
+    Any tie-break passes: the run is judged step by step, as when graded, not
+    compared with the lesson's table row for row.
+    """
+    run = lesson.trace(call("AStar(...) on the lesson's world", make_planner, AStar))
+    if isinstance(run.raised, NotImplementedError):
+        pytest.fail(f"solve reached a stub you have not written yet: {run.raised}",
+                    pytrace=False)
+    judgement = lesson.judge(run)
+    if not judgement.passed:
+        pytest.fail(lesson.report(run, judgement), pytrace=False)
 
 
 def _kind(value):

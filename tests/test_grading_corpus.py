@@ -168,6 +168,10 @@ PUBLIC_TO_RUBRIC = {
 # The trap world runs the student's four stubs on a world of its own: a failure
 # there is some stub's, so the grader must fail something.
 PUBLIC_TO_RUBRIC["test_solve_finds_a_shortest_path_where_common_bugs_take_a_detour"] = set(RUBRIC)
+# The lesson's two worked examples, judged by lesson.py as the grader judges them.
+LESSON_TRACES = {"test_lesson_dijkstra_trace": "solve.trace_dijkstra_5node",
+                 "test_lesson_astar_trace": "solve.trace_astar_4x4"}
+PUBLIC_TO_RUBRIC.update({check: {test} for check, test in LESSON_TRACES.items()})
 # A file the public checks cannot even import (or that exits while imported,
 # which stops pytest itself) fails them all at once.
 PUBLIC_TO_RUBRIC["test_public"] = PUBLIC_TO_RUBRIC["internal"] = set().union(
@@ -234,20 +238,31 @@ def test_the_public_solve_check_and_the_graded_run_on_its_world_agree(graded, pu
             assert public_ok == graded_ok, name
 
 
-# What docs/instructor.md says the public checks catch (no trace checks yet:
-# bfs_order, dijkstra and goal_test_on_push keep the optimal cost on both public
-# worlds; the unreachable and is_free-edge bugs are about cases they do not have).
-PUBLIC_MISSES = {"bfs_order", "bounds_ignored", "constructor_raises_early", "dijkstra",
-                 "exhaustive_own_neighbors", "exhaustive_search", "goal_test_on_push",
-                 "margin_ignored", "margin_too_large", "no_snapping", "start_goal_special",
-                 "swapped_axes", "unreachable_exception", "unreachable_loop"}
+# What docs/instructor.md says the public checks catch. bfs_order keeps the
+# optimal cost on both public worlds and its FIFO order is a legal A* run on the
+# lesson's two (only the graded 8-connected replay shows it); the unreachable
+# and is_free-edge bugs are about cases the public checks do not have.
+PUBLIC_MISSES = {"bfs_order", "bounds_ignored", "constructor_raises_early", "margin_ignored",
+                 "margin_too_large", "no_snapping", "start_goal_special", "swapped_axes",
+                 "unreachable_exception", "unreachable_loop"}
 
 
 def test_the_public_checks_catch_what_the_instructor_guide_says(public):
     bugs = {name for name, variant in VARIANTS.items() if variant.kind == "bug"}
     missed = {name for name in bugs if all(public[name].values())}
     assert missed == PUBLIC_MISSES
-    assert len(bugs) - len(missed) == 29
+    assert (len(bugs) - len(missed), len(bugs)) == (33, 43)
     for name, variant in VARIANTS.items():
         if variant.kind == "correct" and name not in RUNS_ITS_OWN_CONSTRUCTOR:
             assert all(public[name].values()), name
+
+
+def test_every_bug_that_changes_a_lesson_trace_fails_its_public_trace_check(graded, public):
+    bugs = [name for name, variant in VARIANTS.items() if variant.kind == "bug"]
+    changed = 0
+    for name in bugs:
+        for check, test in LESSON_TRACES.items():
+            if test in failed_tests(graded[name]):
+                changed += 1
+                assert public[name][check] is False, (name, check)
+    assert changed == 20  # the two traces of the 13 bugs that change them (7 change both)

@@ -87,7 +87,34 @@ def test_an_endless_solve_is_stopped_with_a_message_that_says_why(release):
     assert result.returncode == 1
     assert ("this check ran out of its 5 s budget and was stopped. An endless loop? The "
             "usual causes: the popped state is not removed from open_set") in result.stdout
-    assert "2 failed, 4 passed" in result.stdout
+    # On the lesson's graph it pops S again at once, which the trace check names; on
+    # the 4x4 grid the larger-g tie-break never goes back to a popped cell, so that
+    # run stays a legal A* run (as when graded).
+    assert "3 failed, 5 passed" in result.stdout
+    assert "step 2 expands S again, but it was closed at step 1" in result.stdout
+
+
+def test_a_lesson_trace_that_departs_shows_the_table_and_says_what_departed(release):
+    # came_from is set when a state is first reached and never changed after.
+    compare = ("                elif tentative_cost >= self.cost_to_arrive[x_neigh]:\n"
+               "                    continue\n")
+    stale_parent = with_reference(release, (
+        "                    self.open_set.add(x_neigh)\n" + compare
+        + "                self.came_from[x_neigh] = x_current\n",
+        "                    self.open_set.add(x_neigh)\n"
+        "                    self.came_from[x_neigh] = x_current\n" + compare))
+    result = public_checks(stale_parent)
+    assert result.returncode == 1
+    failed = re.findall(r"^FAILED test_public\.py::(\w+)", result.stdout, re.MULTILINE)
+    # Its 4x4 run corrects no label, so only the graph's trace (and the trap world) see it.
+    assert sorted(failed) == ["test_lesson_dijkstra_trace",
+                              "test_solve_finds_a_shortest_path_where_common_bugs_take_a_detour"]
+    assert ("On Chapter 3's 5-node graph (Dijkstra, h = 0), your solve() departs from A*: "
+            "after step 2, came_from[B] = S, but its g = 3 comes from A: the parent must "
+            "change with g.") in result.stdout
+    departing = [line for line in result.stdout.splitlines() if line.startswith("!!    2 |")]
+    assert departing == ["!!    2 | A       {B:3, C:9}             | A       {B:3, C:9}"]
+    assert "!! came_from yours: A<-S B<-S C<-A" in result.stdout
 
 
 def readme_commands(folder: Path) -> list[str]:
@@ -113,7 +140,7 @@ def test_the_readme_commands_install_and_check_in_a_fresh_venv_without_the_kit(r
         done = subprocess.run(argv, cwd=release, env=env, capture_output=True, text=True,
                               timeout=600)
         assert done.returncode == 0, (command, done.stdout[-2000:], done.stderr[-2000:])
-    assert "6 passed" in done.stdout
+    assert "8 passed" in done.stdout
     kit = subprocess.run([python, "-c", "import autograder"], cwd=release, env=env,
                          capture_output=True, text=True)
     assert kit.returncode != 0, "the student's environment must not hold the kit"
