@@ -48,6 +48,7 @@ This file is given code: you need not change it, and it is not submitted.
 from __future__ import annotations
 
 import math
+import os
 import sys
 import traceback
 from collections.abc import Callable
@@ -492,8 +493,8 @@ def _raised_at(error: BaseException | None, planner_class: type) -> str:
     frames = [f for f in traceback.extract_tb(error.__traceback__) if f.filename in files]
     if not frames:
         return ""
-    return f"line {frames[-1].lineno} of {frames[-1].filename.rsplit('/', 1)[-1]}: " \
-           f"`{(frames[-1].line or '').strip()}`"
+    last = frames[-1]
+    return f"line {last.lineno} of {os.path.basename(last.filename)}: `{(last.line or '').strip()}`"
 
 
 def snapshot(planner) -> Snapshot:
