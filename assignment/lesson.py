@@ -991,7 +991,8 @@ def report(run: Trace, judgement: Judgement | None = None) -> str:
     where = f"On {run.world.title}"
     if not judgement.passed:
         stop = "" if judgement.reason.endswith(("?", ".")) else "."
-        lead = f"{where}, your solve() departs from A*: {judgement.reason}{stop}"
+        algorithm = "A*" if run.world.show_h else "Dijkstra's algorithm (A* with h = 0)"
+        lead = f"{where}, your solve() departs from {algorithm}: {judgement.reason}{stop}"
     elif differ is None:
         lead = f"{where}, your run is a legal A* run and matches the lesson's table row for row."
     else:

@@ -214,7 +214,8 @@ def test_a_run_that_leaves_astar_fails_and_says_where_and_what(lesson, bug, worl
     assert judgement.row == row
     assert words in judgement.reason
     text = lesson.report(run, judgement)
-    assert text.startswith("On Chapter ") and "your solve() departs from A*" in text
+    algorithm = "A*" if world == "astar" else "Dijkstra's algorithm (A* with h = 0)"
+    assert text.startswith("On Chapter ") and f"your solve() departs from {algorithm}:" in text
     marked = [line for line in text.splitlines() if line.startswith("!!") and "|" in line]
     assert len(marked) == 1 and marked[0].split("|")[0].split()[-1] == str(row)
     # The departing row is there on both sides: yours, then the lesson's.

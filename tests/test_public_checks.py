@@ -109,7 +109,8 @@ def test_a_lesson_trace_that_departs_shows_the_table_and_says_what_departed(rele
     # Its 4x4 run corrects no label, so only the graph's trace (and the trap world) see it.
     assert sorted(failed) == ["test_lesson_dijkstra_trace",
                               "test_solve_finds_a_shortest_path_where_common_bugs_take_a_detour"]
-    assert ("On Chapter 3's 5-node graph (Dijkstra, h = 0), your solve() departs from A*: "
+    assert ("On Chapter 3's 5-node graph (Dijkstra, h = 0), your solve() departs from "
+            "Dijkstra's algorithm (A* with h = 0): "
             "after step 2, came_from[B] = S, but its g = 3 comes from A: the parent must "
             "change with g.") in result.stdout
     departing = [line for line in result.stdout.splitlines() if line.startswith("!!    2 |")]

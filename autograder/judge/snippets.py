@@ -23,9 +23,8 @@ def rerun_snippet(case: Case) -> str:
     payload = case.payload
     if payload.get("geometry") in LESSON_PLANNERS:
         lines = ["from P1_astar import AStar", "import lesson",
-                 f"astar = {LESSON_PLANNERS[payload['geometry']]}",
-                 "print(astar.solve(), astar.path)",
-                 "lesson.print_trace(astar)  # your run beside the lesson's table"]
+                 f"run = lesson.trace({LESSON_PLANNERS[payload['geometry']]})",
+                 "lesson.print_trace(run)  # your run beside the lesson's table"]
     elif "world" in payload and not payload.get("geometry"):
         lines = [*_world_lines(payload["world"]), *_call_lines(payload)]
     else:
