@@ -157,6 +157,11 @@ def _print_list(submissions) -> None:
 
 
 def _print_ending(out: Path, records: list[dict], summary: Path) -> None:
+    from .summary import sandbox_warning
+
+    warning = sandbox_warning(records)
+    if warning:
+        print(f"astar-kit grade: {warning}", file=sys.stderr)
     attention = [r for r in records if r["status"] != "ok"]
     print(f"graded {len(records)} students; {len(attention)} need attention"
           + (": " + ", ".join(f"{r['student']} ({r['status']})" for r in attention[:8])

@@ -16,6 +16,7 @@ from autograder import __version__
 from autograder.judge.engine import Runner, SubmissionResult, TestResult, grade_source
 from autograder.judge.placement import seed_for
 from autograder.judge.rubric import GROUPS, all_tests
+from autograder.sandbox.layers import missing_layers
 from autograder.sandbox.limits import Limits
 from autograder.sandbox.runner import run_request
 
@@ -72,7 +73,9 @@ def grade_one(submission: Submission, limits: Limits, runner: Runner = run_reque
             result = empty_result(submission.student, "grader_error",
                                   f"the grader failed ({type(error).__name__}: {error})")
     return {**record_of(submission, source, result, time.monotonic() - started),
-            "world_seed": seed}
+            "world_seed": seed,
+            "sandbox": {"in_force": result.layers,
+                        "missing": missing_layers(limits, result.layers)}}
 
 
 def empty_result(student: str, status: str, problem: str) -> SubmissionResult:

@@ -12,6 +12,7 @@ import statistics
 from pathlib import Path
 
 from autograder.judge.rubric import GROUPS
+from autograder.sandbox.layers import warning_line
 
 from .outputs import test_names
 
@@ -42,7 +43,23 @@ def class_summary(records: list[dict], out: Path | None = None) -> dict:
         "slowest": slowest(records),
         "attention": attention(records),
         "rows": [_row(r, out) for r in sorted(records, key=lambda r: r["student"])],
+        "sandbox_warning": sandbox_warning(records),
     }
+
+
+def missing_layers(records: list[dict]) -> dict[str, int]:
+    """Each sandbox layer missing from some grading, with how many students lacked it."""
+    counts: dict[str, int] = {}
+    for record in records:
+        for name in (record.get("sandbox") or {}).get("missing") or []:
+            counts[name] = counts.get(name, 0) + 1
+    return counts
+
+
+def sandbox_warning(records: list[dict]) -> str | None:
+    """The batch's one line about missing sandbox layers (None: all were in force)."""
+    graded = sum(1 for r in records if (r.get("sandbox") or {}).get("in_force") is not None)
+    return warning_line(missing_layers(records), graded)
 
 
 def _stats(values: list[float]) -> dict | None:

@@ -64,6 +64,7 @@ class SubmissionResult:
     message: str
     tests: list[TestResult]
     notes: list[str] = field(default_factory=list)
+    layers: list[str] | None = None  # sandbox layers in force in every probe (None: no probe)
 
     @property
     def total(self) -> float:
@@ -131,7 +132,13 @@ def _assemble(student: str, tests, outcomes: dict[str, RunOutcome]) -> Submissio
         _point_integration_at_stubs(results)
         _add_rerun_snippets(tests, results)
     status, message = _status(load_error, outcomes, results)
-    return SubmissionResult(student, status, message, results, notes)
+    return SubmissionResult(student, status, message, results, notes, _layers(outcomes))
+
+
+def _layers(outcomes: dict[str, RunOutcome]) -> list[str] | None:
+    """The sandbox layers every probe of the grading had."""
+    reported = [set(o.layers) for o in outcomes.values() if o.layers is not None]
+    return sorted(set.intersection(*reported)) if reported else None
 
 
 def _settle_integration_candidates(results: list[TestResult], gates: dict) -> None:

@@ -19,6 +19,13 @@ Each probe also gets IPC and UTS namespaces of its own (as root): unlike the
 network and mount namespaces they are never shared between runs, so nothing
 a run leaves in System V shared memory outlives it.
 
+As an ordinary user the probe first makes a user namespace of its own, with
+its own uid and gid mapped to themselves, where the kernel allows that
+(unprivileged user namespaces): in it the probe may make its network, IPC and
+UTS namespaces too, then gives up the capabilities the new namespace granted
+it. Only the privilege drop stays root's (an ordinary user has no one to drop
+to, and is not root to begin with).
+
 A probe server makes the two namespaces once (``prepare_namespaces``) and
 each probe joins them with ``setns``, which costs far less than making and
 tearing down a namespace per run; a probe without a server makes its own.
@@ -42,7 +49,7 @@ from . import landlock, seccomp
 from .fsview import carve, interpreter_view
 from .limits import Limits
 
-_CLONE_NEWNS, _CLONE_NEWNET = 0x00020000, 0x40000000
+_CLONE_NEWNS, _CLONE_NEWNET, _CLONE_NEWUSER = 0x00020000, 0x40000000, 0x10000000
 _CLONE_NEWIPC, _CLONE_NEWUTS = 0x08000000, 0x04000000
 _MS_NOSUID, _MS_NODEV, _MS_BIND, _MS_REC, _MS_PRIVATE = 2, 4, 0x1000, 0x4000, 1 << 18
 # Shared libraries an extension module imported late may still need.
@@ -75,6 +82,7 @@ def prepare_namespaces(parent: str) -> None:
     own; the descriptors are inherited by the forked probes.
     """
     if os.geteuid() != 0:
+        _user_namespaces_work()  # asked once here, so the forked probes need not fork
         return
     covers = _covers(interpreter_view().library, parent)
     for kind, flag, extra in (("net", _CLONE_NEWNET, None), ("mnt", _CLONE_NEWNS, covers)):
@@ -105,10 +113,15 @@ def confine(limits: Limits, workdir: str) -> list[str]:
     active: list[str] = []
     root = os.geteuid() == 0
     view = interpreter_view()
-    if root and limits.layer("private_network") and _enter("net", _CLONE_NEWNET, None):
+    wanted = limits.layer("private_network") or limits.layer("private_ipc")
+    own_user = not root and wanted and _enter_user_namespace()
+    may = root or own_user
+    if may and limits.layer("private_network") and _enter("net", _CLONE_NEWNET, None):
         active.append("private_network")
-    if root and limits.layer("private_ipc") and _unshare(_CLONE_NEWIPC | _CLONE_NEWUTS):
+    if may and limits.layer("private_ipc") and _unshare(_CLONE_NEWIPC | _CLONE_NEWUTS):
         active.append("private_ipc")
+    if own_user:
+        _drop_capabilities()
     drop = root and limits.layer("drop_privileges")
     covers = _covers(view.library, os.path.dirname(workdir)) if drop else {}
     if covers and not _enter("mnt", _CLONE_NEWNS, covers):
@@ -150,6 +163,55 @@ def _enter(kind: str, flag: int, covers) -> bool:
     if covers:
         _keep_reachable(covers)
     return True
+
+
+def user_namespaces_allowed() -> bool:
+    """True if this (unprivileged) process could make a user namespace of its own.
+
+    Tried in a forked child, since a process cannot leave a user namespace
+    once in it; some kernels refuse outright, some (AppArmor) only later.
+    """
+    pid = os.fork()
+    if pid == 0:  # the child tries the whole sequence and reports by exit code
+        try:
+            ok = _make_user_namespace() and _unshare(_CLONE_NEWNET)
+        except BaseException:  # noqa: BLE001 - any failure means "no"
+            ok = False
+        os._exit(0 if ok else 1)
+    _, status = os.waitpid(pid, 0)
+    return os.waitstatus_to_exitcode(status) == 0
+
+
+@cache
+def _user_namespaces_work() -> bool:
+    return user_namespaces_allowed()
+
+
+def _enter_user_namespace() -> bool:
+    """Make a user namespace with this process's uid and gid mapped to themselves.
+
+    False, with nothing changed, where the kernel refuses it. The mapping
+    keeps files in the working directory owned by the user who grades.
+    """
+    return _user_namespaces_work() and _make_user_namespace()
+
+
+def _make_user_namespace() -> bool:
+    uid, gid = os.geteuid(), os.getegid()
+    if not _unshare(_CLONE_NEWUSER):
+        return False
+    for name, text in (("setgroups", "deny"), ("uid_map", f"{uid} {uid} 1"),
+                       ("gid_map", f"{gid} {gid} 1")):
+        with open(f"/proc/self/{name}", "w") as handle:
+            handle.write(text)
+    return True
+
+
+def _drop_capabilities() -> None:
+    """Give up every capability (those a new user namespace grants inside it)."""
+    header = (ctypes.c_uint32 * 2)(0x20080522, 0)  # _LINUX_CAPABILITY_VERSION_3, this pid
+    data = (ctypes.c_uint32 * 6)()  # effective, permitted, inheritable: twice 32 bits, empty
+    _call(_libc().capset(header, data), "capset")
 
 
 def _unshare(flags: int) -> bool:
