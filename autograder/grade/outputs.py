@@ -107,6 +107,43 @@ def grades_csv(records: list[dict]) -> str:
     return buffer.getvalue()
 
 
+def read_grades(path: Path) -> list[dict[str, str]]:
+    """The rows of a grades.csv, each a dict keyed by column name.
+
+    Readers go by name, never by position, so columns added at the end of
+    grades.csv later do not move anything a reader relies on.
+
+    Parameters
+    ----------
+    path : Path
+        A grades.csv written by :func:`grades_csv`.
+
+    Returns
+    -------
+    list of dict
+        One dict per student row, every value a string as written.
+
+    Raises
+    ------
+    OSError
+        The file cannot be read.
+    ValueError
+        It is not a readable CSV, or lacks one of the columns ``student``,
+        ``total``, ``max``, ``status`` (the message names the missing ones).
+    """
+    with open(path, newline="", encoding="utf-8") as handle:
+        reader = csv.DictReader(handle)
+        try:
+            columns = reader.fieldnames or []
+            missing = [c for c in ("student", "total", "max", "status") if c not in columns]
+            if missing:
+                raise ValueError(f"{path} is not a grades.csv: no column "
+                                 + ", ".join(repr(c) for c in missing))
+            return list(reader)
+        except csv.Error as error:  # a NUL byte, an unclosed quote at the end
+            raise ValueError(f"{path} is not a readable CSV: {error}") from None
+
+
 def tests_csv(records: list[dict]) -> str:
     """tests.csv: one row per student, one column per rubric test (its score)."""
     names = test_names(records)
