@@ -18,6 +18,8 @@ COMMANDS = {
                 "compare Dijkstra, A*, weighted A* and greedy on a map"),
     "grade": ("autograder.grade.command",
               "grade a class (folders, nbgrader, LMS zip) into grades, results and a summary"),
+    "export": ("autograder.export.command",
+               "write grades.csv into a Canvas or Moodle gradebook file for import"),
     "gradescope-bundle": ("autograder.gradescope.command",
                           "build the autograder zip for Gradescope"),
     "rubric": ("autograder.judge.rubric_command", "print the grading rubric (docs/rubric.md)"),
