@@ -100,7 +100,8 @@ def _check_route(problem: Problem, path: list[State], optimal: float | None) -> 
         return failed(
             f"The path visits {off_grid!r}, which is not a grid state: it differs from its "
             "snapped value (float drift, or a state that is not free).",
-            path_problem="off_grid", state=list(off_grid))
+            path_problem="off_grid", state=list(off_grid),
+            near_grid=_rounding_away(problem, off_grid))
     cost = 0.0
     for a, b in zip(path, path[1:], strict=False):
         step = next((c for n, c in problem.neighbors(a) if n == b), None)
@@ -122,3 +123,11 @@ def _check_route(problem: Problem, path: list[State], optimal: float | None) -> 
 def _describe(value) -> str:
     text = repr(value)
     return text if len(text) <= 80 else text[:80] + "..."
+
+
+def _rounding_away(problem: Problem, state: State) -> bool:
+    """True if ``state`` is a rounding error away from a grid state (float drift)."""
+    if problem.snap is None:
+        return False
+    near = problem.snap(state)
+    return problem.on_grid(near) and max(abs(a - b) for a, b in zip(state, near)) < 1e-9

@@ -51,6 +51,7 @@ class Problem:
     geometry: dict | None = None
     oracle: object = field(default=None, repr=False)
     goal_label: str | None = None  # the goal's name when the searched goal is hidden
+    snap: Callable[[State], State] | None = None  # the grid's snap_to_grid, where it has one
 
     @property
     def goal_name(self) -> str:
@@ -84,7 +85,7 @@ def rect_problem(world: RectWorld) -> Problem:
         name=world.name, start=oracle.start, goal=goal,
         neighbors=oracle.neighbors,
         h=lambda s: math.hypot(s[0] - goal[0], s[1] - goal[1]),
-        label=lambda s: f"({s[0]:g}, {s[1]:g})", on_grid=oracle.on_grid,
+        label=lambda s: f"({s[0]:g}, {s[1]:g})", on_grid=oracle.on_grid, snap=world.snap,
         world_spec=rect_spec(world), oracle=oracle,
     )
 
