@@ -21,11 +21,11 @@ from corpus.materialize import materialize
 
 from autograder.grade.batch import run_batch
 from autograder.grade.discover import discover
-from autograder.grade.reap import descendants
 from autograder.grade.submission import Submission
 from autograder.grade.workers import WorkerPool
 from autograder.sandbox.limits import Limits
 from autograder.sandbox.pool import ServerPool
+from autograder.sandbox.reaper import descendants
 
 FAST = ["reference", "skeleton", "greedy", "syntax_error"]
 # unreachable_loop spends its two 5 s budgets: the batch is surely still running

@@ -26,9 +26,9 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
 from autograder.judge.placement import seed_for
+from autograder.sandbox import reaper
 from autograder.sandbox.limits import Limits
 
-from . import reap
 from .outputs import read_record, write_class_files, write_student
 from .records import digest, rubric_version, source_of
 from .submission import Submission
@@ -103,7 +103,7 @@ def _grade_all(todo: list[Submission], out: Path, jobs: int, limits: Limits,
                progress: Progress | None, warm: bool, visibility: str,
                secret: bytes | None) -> None:
     jobs = max(1, min(jobs, len(todo)))
-    spare = frozenset(reap.children())  # a host process's own children are not ours
+    spare = frozenset(reaper.children())  # a host process's own children are not ours
     workers = WorkerPool(jobs, warm)
     # Threads only wait on the workers: the work itself is in the processes.
     executor = ThreadPoolExecutor(max_workers=jobs, thread_name_prefix="astar-grade")
@@ -119,9 +119,9 @@ def _grade_all(todo: list[Submission], out: Path, jobs: int, limits: Limits,
                 progress(futures[future], record)
     except BaseException:
         workers.stop()
-        reap.kill_descendants(spare)  # workers, servers and probes end now; nobody saves
+        reaper.kill_tree(spare)  # workers, servers and probes end now; nobody saves
         executor.shutdown(wait=True, cancel_futures=True)
-        reap.kill_descendants(spare)  # anything started meanwhile
+        reaper.kill_tree(spare)  # anything started meanwhile
         raise
     finally:
         executor.shutdown(wait=True, cancel_futures=True)

@@ -94,8 +94,8 @@ def run(args: argparse.Namespace) -> int:
 
 def _grade(args: argparse.Namespace, submissions) -> int:
     from autograder.judge.placement import course_secret
+    from autograder.sandbox import reaper
 
-    from . import reap
     from .batch import pending, run_batch
     from .progress import reporter
     from .report import write_summary
@@ -111,14 +111,14 @@ def _grade(args: argparse.Namespace, submissions) -> int:
     todo = pending(submissions, args.out, args.force, secret)
     print(f"{_found_line(submissions)}; {len(todo)} to grade, "
           f"{len(submissions) - len(todo)} already graded (skipped)", file=sys.stderr)
-    spare = frozenset(reap.children())
+    spare = frozenset(reaper.children())
     try:
         with _sigterm_interrupts(), reporter(len(submissions)) as progress:
             records = run_batch(submissions, args.out, args.jobs, args.force,
                                 progress=progress, visibility=args.visibility,
                                 secret=secret)
     except KeyboardInterrupt:
-        reap.kill_descendants(spare)  # a safety net: the batch has already done this
+        reaper.kill_tree(spare)  # a safety net: the batch has already done this
         done = _saved(args.out, submissions, secret)
         print(f"astar-kit grade: interrupted; {done} of {len(submissions)} students are "
               f"graded and saved in {args.out}; run the same command again to resume",

@@ -130,4 +130,5 @@ def _rounding_away(problem: Problem, state: State) -> bool:
     if problem.snap is None:
         return False
     near = problem.snap(state)
-    return problem.on_grid(near) and max(abs(a - b) for a, b in zip(state, near)) < 1e-9
+    gap = max(abs(a - b) for a, b in zip(state, near, strict=True))
+    return problem.on_grid(near) and gap < 1e-9

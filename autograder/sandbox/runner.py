@@ -173,7 +173,7 @@ def _serve(submission: bytes, request: dict, limits: Limits, outcome: RunOutcome
         child.kill()
         child.wait()
         if reaping:
-            reaper.kill_descendants()
+            reaper.reap_children()
         _merge_layers(outcome, collector.layers, reaping)
         outcome.output += collector.output()
         # Close the selector now: left to the garbage collector, its epoll
