@@ -16,10 +16,9 @@ import stat
 import zipfile
 from pathlib import Path, PurePosixPath
 
-from .submission import InputError
+from .submission import MAX_SOURCE_BYTES, InputError
 
 MAX_MEMBERS = 20_000
-MAX_SOURCE_BYTES = 1024 * 1024  # the grader's limit (batch.MAX_SOURCE_BYTES)
 MAX_TOTAL_BYTES = 512 * 1024 * 1024
 SKIPPED_PARTS = {"__MACOSX"}
 

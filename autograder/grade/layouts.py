@@ -15,12 +15,18 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .lms import split_name
-from .submission import FILENAME, IGNORED_DIRS, InputError, Submission, is_submission_name
+from .submission import (
+    FILENAME,
+    IGNORED_DIRS,
+    MAX_SOURCE_BYTES,
+    InputError,
+    Submission,
+    is_submission_name,
+)
 from .submission import safe_id as _safe_id
 
 SHOWN_FILES = 6  # how many of a student's files a "no P1_astar.py" message lists
 DEFINES_ASTAR = re.compile(rb"^class[ \t]+AStar\b", re.MULTILINE)
-MAX_SCANNED = 1024 * 1024  # larger files are not read for a class AStar
 
 
 @dataclass
@@ -107,7 +113,7 @@ def _defining_astar(folder: Path, student: str) -> Submission:
 
 def _defines_astar(path: Path) -> bool:
     try:
-        if path.stat().st_size > MAX_SCANNED:
+        if path.stat().st_size > MAX_SOURCE_BYTES:
             return False
         return DEFINES_ASTAR.search(path.read_bytes()) is not None
     except OSError:

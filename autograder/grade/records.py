@@ -20,9 +20,7 @@ from autograder.sandbox.layers import missing_layers
 from autograder.sandbox.limits import Limits
 from autograder.sandbox.runner import run_request
 
-from .submission import Submission
-
-MAX_SOURCE_BYTES = 1024 * 1024
+from .submission import MAX_SOURCE_BYTES, Submission
 
 
 def rubric_version() -> str:

@@ -7,6 +7,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 FILENAME = "P1_astar.py"
+# The largest file graded (and, in discovery, read to look for a class AStar):
+# a homework solution is a few kilobytes; anything near this is not one.
+MAX_SOURCE_BYTES = 1024 * 1024
 # What an LMS or a browser makes of P1_astar.py on a re-upload or a second
 # download: P1_astar-1.py, P1_astar (2).py, p1_astar.py.
 RENAMED = re.compile(r"p1_astar(?:-\d+| ?\(\d+\))?\.py", re.IGNORECASE)

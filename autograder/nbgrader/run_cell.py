@@ -16,6 +16,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
+from autograder.grade.submission import MAX_SOURCE_BYTES
 from autograder.judge.engine import SubmissionResult, TestResult, grade_source
 from autograder.judge.rubric import GROUPS, Test, all_tests
 
@@ -23,7 +24,6 @@ from . import summary
 
 # The batch grader's cap (a test keeps them equal), so that a cell and
 # `astar-kit grade` agree on a huge file.
-MAX_SOURCE_BYTES = 1024 * 1024
 
 
 def tests_of(group: str) -> tuple[Test, ...]:
