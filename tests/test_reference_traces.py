@@ -3,8 +3,8 @@
 The runs go through the reference's own solve(); only the geometry methods
 are replaced (the probe's overrides, the same the grader uses). Expected
 rows are the lesson's, transcribed by hand in autograder/judge/lesson.py
-and cross-checked here against shared/seed/tables.json, a second
-transcription.
+and cross-checked here against tests/data/lesson_tables.json, a second
+transcription (the course's seed tables, copied into the repository).
 """
 
 from __future__ import annotations
@@ -21,7 +21,7 @@ from autograder.judge.problems import graph_problem, grid4_problem
 from autograder.probe.geometry import OVERRIDES
 
 ROOT = Path(__file__).resolve().parents[1]
-SEED = ROOT.parent / "shared" / "seed" / "tables.json"
+SEED = ROOT / "tests" / "data" / "lesson_tables.json"
 
 
 @pytest.fixture(scope="module")
@@ -66,8 +66,6 @@ def traced_run(reference, problem):
 
 
 def test_lesson_transcription_matches_the_seed_tables():
-    if not SEED.exists():
-        pytest.skip("shared/seed/tables.json is not beside the checkout")
     seed = json.loads(SEED.read_text())
     dijkstra = seed["dijkstra_5_node"]
     assert [list(e) for e in lesson.DIJKSTRA_WORLD.edges] == [
