@@ -28,8 +28,12 @@ COMMANDS = {
 }
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """Return the argument parser with every subcommand registered."""
+def build_parser(loaded: str | None = None) -> argparse.ArgumentParser:
+    """Return the argument parser with every subcommand registered.
+
+    ``loaded`` names the one command whose module gives its arguments (the
+    others are listed by name and help only); None loads them all.
+    """
     parser = argparse.ArgumentParser(
         prog="astar-kit",
         description="The A* assignment kit: release, grade and compare.",
@@ -38,8 +42,14 @@ def build_parser() -> argparse.ArgumentParser:
     for name, (module_name, help_text) in COMMANDS.items():
         command = sub.add_parser(name, help=help_text, description=help_text)
         command.set_defaults(_module=module_name)
-        _load(module_name).add_arguments(command)
+        if loaded is None or loaded == name:
+            _load(module_name).add_arguments(command)
     return parser
+
+
+def _command_in(argv: list[str]) -> str:
+    """The subcommand ``argv`` asks for ('' when it names none, as ``--help`` does)."""
+    return next((arg for arg in argv if not arg.startswith("-")), "")
 
 
 def _load(module_name: str):
@@ -48,7 +58,8 @@ def _load(module_name: str):
 
 def main(argv: list[str] | None = None) -> int:
     """Run ``astar-kit`` with ``argv``; return the process exit code."""
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else argv
+    parser = build_parser(_command_in(argv))
     args = parser.parse_args(argv)
     try:
         return _load(args._module).run(args)

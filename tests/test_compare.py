@@ -124,9 +124,22 @@ def test_start_and_goal_overrides(capsys):
 def test_the_cli_dispatches_compare(capsys):
     from autograder import cli
 
-    try:
-        cli.build_parser()
-    except ImportError as exc:  # another team's subcommand is not in place yet
-        pytest.skip(f"the full CLI does not build yet: {exc}")
+    cli.build_parser()  # every command's arguments load
     assert cli.main(["compare", "trace_4x4"]) == 0
     assert "heuristic: manhattan" in capsys.readouterr().out
+
+
+def test_the_cli_loads_only_the_command_it_runs():
+    import subprocess
+    import sys
+
+    code = ("import sys; from autograder import cli; cli.main(['rubric', '--help'])")
+    done = subprocess.run([sys.executable, "-c", code + "\n"], capture_output=True, text=True)
+    listed = subprocess.run(
+        [sys.executable, "-c", "import sys\nfrom autograder import cli\ntry:\n"
+         "    cli.main(['--help'])\nexcept SystemExit:\n    pass\n"
+         "print(sorted(m for m in sys.modules if m.startswith('autograder.')))"],
+        capture_output=True, text=True)
+    assert done.returncode == 0 and "usage: astar-kit rubric" in done.stdout
+    assert "autograder.grade.command" not in listed.stdout
+    assert "autograder.nbgrader.command" not in listed.stdout

@@ -2,11 +2,11 @@
 
 Each ``Variant`` is either a list of exact text replacements applied to the
 reference ``solutions/P1_astar.py`` (``patches``) or a whole file under
-``tests/corpus/files/`` (``source``). ``fails`` is a PREDICTION, reasoned from
-the rubric below (not from running a grader), of exactly which rubric tests the
-submission must fail. The comment above each variant gives the reasoning and
-flags the predictions that depend on worlds or choices the grader has not fixed
-yet ("UNSURE").
+``tests/corpus/files/`` (``source``). ``fails`` is the set of rubric tests the
+submission must fail, reasoned from the rubric below and then held to the real
+grader by ``tests/test_grading_corpus.py``. The comment above each variant gives
+the reasoning; ``unsure`` marks the tests whose outcome depends on the worlds
+the rubric picks rather than on the bug itself.
 
 Grading model the predictions assume: each stub is graded in isolation (the
 student's stub, the kit's versions of the other three and the kit's given code:
