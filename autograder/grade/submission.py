@@ -6,7 +6,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-FILENAME = "P1_astar.py"
+from autograder.assignment import FILENAME
+
 # The largest file graded (and, in discovery, read to look for a class AStar):
 # a homework solution is a few kilobytes; anything near this is not one.
 MAX_SOURCE_BYTES = 1024 * 1024

@@ -12,6 +12,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cache
 
+from autograder.assignment import CALL_STUBS, STUBS
 from autograder.probe.compose import GIVEN_ATTRIBUTES
 from autograder.sandbox.limits import Limits
 from autograder.sandbox.runner import RunOutcome, run_request
@@ -27,11 +28,9 @@ from .snippets import rerun_snippet
 from .verdict import Verdict, failed
 
 Runner = Callable[[bytes, dict, Limits], RunOutcome]
-CANONICAL = ("is_free", "distance", "get_neighbors")
-STUDENT_STUBS = {
-    "is_free": ("is_free",), "distance": ("distance",), "get_neighbors": ("get_neighbors",),
-    "solve": ("solve",), "integration": ("is_free", "distance", "get_neighbors", "solve"),
-}
+CANONICAL = CALL_STUBS
+# The stubs taken from the student in each group's run: its own, or all four.
+STUDENT_STUBS = {**{stub: (stub,) for stub in STUBS}, "integration": STUBS}
 # Status of a whole submission, most serious first.
 STATUS_ORDER = ("grader_error", "syntax_error", "import_error", "missing_class", "crashed",
                 "timeout", "missing_method", "ok")

@@ -13,10 +13,12 @@ from __future__ import annotations
 
 import json
 
+from autograder.assignment import CALL_STUBS
+
 from .checks.common import fmt_value
 from .verdict import Verdict, failed
 
-CALL_GROUPS = ("is_free", "distance", "get_neighbors")
+CALL_GROUPS = CALL_STUBS
 
 
 def constant_answer(group: str, observations) -> Verdict | None:

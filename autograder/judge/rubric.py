@@ -12,9 +12,9 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import lru_cache
 
-from .verdict import Verdict
+from autograder.assignment import GROUPS  # noqa: F401 - the rubric's groups, for its readers
 
-GROUPS = ("is_free", "distance", "get_neighbors", "solve", "integration")
+from .verdict import Verdict
 
 
 @dataclass(frozen=True)

@@ -17,13 +17,14 @@ from functools import lru_cache
 
 import nbformat
 
+from autograder.assignment import FILENAME
 from autograder.judge.rubric import GROUPS, all_tests
 from autograder.sandbox.limits import Limits
 
 from .templating import render
 
 NOTEBOOK = "sim_astar.ipynb"
-SUBMISSION = "P1_astar.py"
+SUBMISSION = FILENAME
 GRADE_ID_PREFIX = "astar_"
 # The judge of one stub finishes within the submission's run budget plus
 # its load budget; the cell's own timeout leaves a margin for the

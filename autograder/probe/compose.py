@@ -18,7 +18,6 @@ import numpy as np
 
 from . import encode
 
-STUBS = ("is_free", "distance", "get_neighbors", "solve")
 GIVEN_METHODS = (
     "snap_to_grid",
     "find_best_est_cost_through",

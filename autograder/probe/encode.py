@@ -12,6 +12,8 @@ import linecache
 import math
 import sys
 
+from autograder.assignment import MODULE
+
 MAX_REPR = 200
 MAX_CODE = 160
 MAX_ITEMS = 200_000
@@ -124,7 +126,7 @@ def kit_exception(error: BaseException) -> dict:
     return {"type": type(error).__name__, "message": _short_repr(str(error))}
 
 
-STUDENT_MODULE = "P1_astar"
+STUDENT_MODULE = MODULE
 
 
 def _student_line(error: BaseException) -> tuple[int, str, str] | None:

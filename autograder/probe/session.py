@@ -8,6 +8,8 @@ import os
 import sys
 import types
 
+from autograder.assignment import FILENAME, MODULE
+
 os.environ.setdefault("MPLBACKEND", "Agg")
 
 import matplotlib  # noqa: E402 - the backend must be chosen first
@@ -72,7 +74,7 @@ def preload_given() -> None:
     from autograder.sandbox.workdir import resource_path
 
     load_module("utils", str(resource_path("given", "utils.py")))
-    load_module(GIVEN_MODULE, str(resource_path("given", "P1_astar.py")))
+    load_module(GIVEN_MODULE, str(resource_path("given", FILENAME)))
 
 
 def main(argv: list[str]) -> None:
@@ -134,7 +136,7 @@ def _harden(channel: Channel, limits: Limits, workdir: str, parent: int | None) 
 def _load_submission(channel: Channel, path: str) -> type:
     """Import the submission and return its AStar, or report and exit."""
     try:
-        return student_class(load_module("P1_astar", path))
+        return student_class(load_module(MODULE, path))
     except SystemExit as error:
         kind, detail = "crashed", {"type": "SystemExit",
                                    "message": f"exit code {_exit_code(error)}"}

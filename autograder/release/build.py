@@ -29,16 +29,17 @@ import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+from autograder.assignment import CALL_STUBS, FILENAME, STUBS
+
 from . import lesson_page, markers
 
-STUBBED = "P1_astar.py"
+STUBBED = FILENAME
 HELPERS = "utils.py"
 # Release files rendered from their source text rather than copied.
 RENDERED = {"LESSON.md": lesson_page.render}
-STUBS = ("is_free", "distance", "get_neighbors", "solve")
 # The grader grades one stub with the kit's versions of the others. solve is
 # never among them: the reference search must not leave the repo.
-CANONICAL = ("is_free", "distance", "get_neighbors")
+CANONICAL = CALL_STUBS
 # Left behind by running the code; never part of a release (nor are dot-files).
 IGNORED_DIRS = frozenset({"__pycache__"})
 IGNORED_SUFFIXES = (".pyc", ".pyo")

@@ -15,7 +15,9 @@ import threading
 from importlib import resources
 from pathlib import Path
 
-SUBMISSION = "P1_astar.py"
+from autograder.assignment import FILENAME
+
+SUBMISSION = FILENAME
 GIVEN = "astar_kit_given.py"
 PARENT_ENV = "ASTAR_KIT_SANDBOX_PARENT"
 
@@ -71,7 +73,7 @@ def make_workdir(submission: bytes, owner: tuple[int, int] | None = None) -> Pat
     path = Path(tempfile.mkdtemp(prefix="run-", dir=sandbox_parent()))
     (path / SUBMISSION).write_bytes(submission)
     shutil.copyfile(resource_path("given", "utils.py"), path / "utils.py")
-    shutil.copyfile(resource_path("given", "P1_astar.py"), path / GIVEN)
+    shutil.copyfile(resource_path("given", FILENAME), path / GIVEN)
     for name in (SUBMISSION, "utils.py", GIVEN):
         (path / name).chmod(0o644)
     if owner is not None:
