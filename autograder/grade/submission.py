@@ -4,7 +4,10 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from datetime import datetime
 from pathlib import Path
+
+from .late import Lateness
 
 FILENAME = "P1_astar.py"
 # What an LMS or a browser makes of P1_astar.py on a re-upload or a second
@@ -35,6 +38,15 @@ class Submission:
         Something the instructor should know (another file was also found...).
     duplicate_of : str or None
         The id this submission clashed with (its row says ``duplicate``).
+    submitted_at : datetime or None
+        When it was handed in (naive UTC), if the input says.
+    time_source : str or None
+        What said so (``timestamp.txt``, a Blackboard file name).
+    late_mark : str or None
+        Why an LMS file name marks it late, when one does (Canvas's ``_late_``).
+    late : Lateness or None
+        The verdict of :func:`autograder.grade.late.judge`: None when on
+        time or when nothing says.
     """
 
     student: str
@@ -43,6 +55,10 @@ class Submission:
     problem: str | None = None
     note: str | None = None
     duplicate_of: str | None = None
+    submitted_at: datetime | None = None
+    time_source: str | None = None
+    late_mark: str | None = None
+    late: Lateness | None = None
 
 
 def safe_id(name: str) -> str:

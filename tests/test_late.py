@@ -1,0 +1,77 @@
+"""Lateness as data: times read as nbgrader reads them, how late, and which evidence decides."""
+
+from __future__ import annotations
+
+from datetime import datetime, timedelta
+
+import pytest
+
+from autograder.grade import late
+from autograder.grade.submission import Submission
+
+DUE = datetime(2030, 1, 1, 17, 0, 0)
+
+
+@pytest.mark.parametrize(("text", "expected"), [
+    ("2030-01-01 17:00:11.750000 UTC", datetime(2030, 1, 1, 17, 0, 11, 750000)),  # collect's
+    ("2030-01-01 17:00:00", datetime(2030, 1, 1, 17, 0)),        # no zone: UTC, as nbgrader
+    ("2030-01-01T09:00:00-08:00", datetime(2030, 1, 1, 17, 0)),  # ISO 8601 with an offset
+    ("2030-01-01 09:00:00 America/Los_Angeles", datetime(2030, 1, 1, 17, 0)),
+    ("2030-01-01 09:00:00 -0800", datetime(2030, 1, 1, 17, 0)),
+])
+def test_times_are_read_as_naive_utc(text, expected):
+    assert late.parse_time(text) == expected
+
+
+@pytest.mark.parametrize("text", ["", "soon", "2030-01-01 17:00 Nowhere/Land"])
+def test_what_is_not_a_time_is_refused(text):
+    with pytest.raises(ValueError, match="not a time"):
+        late.parse_time(text)
+
+
+def test_seconds_late_counts_from_the_due_date_plus_any_extension():
+    handed = DUE + timedelta(seconds=11.75)
+    assert late.seconds_late(handed, DUE) == 11.75
+    assert late.seconds_late(DUE - timedelta(hours=1), DUE) == 0
+    assert late.seconds_late(handed, DUE, timedelta(minutes=1)) == 0
+
+
+def test_by_time_says_how_late_and_why():
+    found = late.by_time(DUE + timedelta(hours=2, minutes=5), DUE, source="timestamp.txt")
+    assert found.seconds == 7500 and found.describe() == "2 h 5 min"
+    assert found.evidence == ("handed in 2030-01-01 19:05:00 UTC (timestamp.txt), due "
+                              "2030-01-01 17:00:00 UTC")
+    assert late.by_time(DUE, DUE) is None
+    assert late.by_time(None, DUE) is None and late.by_time(DUE, None) is None
+
+
+@pytest.mark.parametrize(("seconds", "text"), [
+    (0.5, "0.5 s"), (11.75, "11.75 s"), (60, "1 min"), (185, "3 min 5 s"),
+    (93605, "1 d 2 h"), (3 * 86400, "3 d"),
+])
+def test_durations_are_shown_in_their_two_largest_units(seconds, text):
+    assert late.duration(seconds) == text
+
+
+def submission(**facts) -> Submission:
+    return Submission("ada", None, "x", **facts)
+
+
+def test_a_time_decides_over_an_lms_mark_when_there_is_a_due_date():
+    marked = "the LMS marked the file late ('late' in its name)"
+    on_time = late.judge(submission(submitted_at=DUE, late_mark=marked), DUE)
+    assert on_time.late is None
+    only_mark = late.judge(submission(late_mark=marked), DUE)
+    assert only_mark.late == late.Lateness(None, marked)
+    assert only_mark.late.describe() == "late"
+    no_due = late.judge(submission(submitted_at=DUE + timedelta(days=1), late_mark=marked), None)
+    assert no_due.late.seconds is None  # without a due date only the mark says late
+    assert late.judge(submission(submitted_at=DUE + timedelta(days=1)), None).late is None
+
+
+def test_records_keep_lateness_as_plain_data():
+    found = late.Lateness(11.7501, "handed in ...")
+    assert late.as_record(found) == {"seconds": 11.75, "evidence": "handed in ..."}
+    assert late.from_record(late.as_record(found)) == late.Lateness(11.75, "handed in ...")
+    assert late.as_record(None) is None and late.from_record(None) is None
+
