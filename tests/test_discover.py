@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import zipfile
+from datetime import datetime
 from pathlib import Path
 
 import pytest
@@ -10,6 +11,7 @@ import pytest
 from autograder.cli import main
 from autograder.grade.archive import MAX_SOURCE_BYTES, safe_member_path
 from autograder.grade.discover import InputError, discover
+from autograder.grade.late import parse_time
 from autograder.grade.records import source_of
 
 CODE = "class AStar:\n    pass\n"
@@ -168,6 +170,16 @@ def test_nbgrader_course_folder(tmp_path):
     assert list(find(tmp_path)) == ["s1"]
 
 
+def test_nbgrader_timestamps_against_the_due_date(tmp_path):
+    submitted = nbgrader_tree(tmp_path, {"s1": ["hw2"], "s2": ["hw2"]})
+    (submitted / "s2" / "hw2" / "timestamp.txt").write_text("2024-01-01 00:00:11.750000 UTC")
+    found = find(submitted, due=parse_time("2024-01-01 00:00:00 UTC"))
+    assert found["s1"].late is None  # handed in exactly at the due date
+    assert found["s2"].late.seconds == 11.75
+    assert "nbgrader's timestamp.txt" in found["s2"].late.evidence
+    assert find(submitted)["s2"].late is None  # no due date: nothing says late
+
+
 def test_nbgrader_tree_under_another_name_is_recognised_by_timestamps(tmp_path):
     nbgrader_tree(tmp_path, {"s1": ["hw2"], "s2": ["hw2"]})
     renamed = tmp_path / "collected"
@@ -201,6 +213,41 @@ def test_lms_folder_default_patterns(tmp_path):
     assert found["eve"].path is None and "sim_astar.ipynb" in found["eve"].problem
     assert found["fay~2"].duplicate_of == "fay" and "duplicate" in found["fay~2"].note
     assert "fay~2" in found["fay"].note
+
+
+# One table for both paths: astar-kit grade (here) and nbgrader's zip_collect
+# with the course's collector (test_nbgrader.py). name -> (student id, marked
+# late by the LMS, the time the name carries).
+LMS_NAMES = {
+    "adalovelace_1001_5001_P1_astar.py": ("adalovelace", False, None),        # Canvas
+    "erin_late_1005_5005_P1_astar-1.py": ("erin", True, None),                 # late, re-upload
+    "frank_LATE_1006_5006_P1_astar.py": ("frank", True, None),                 # late, capitals
+    "mary_jane_1007_5007_P1_astar.py": ("mary_jane", False, None),             # a _ in the login
+    "Cy Young_1003_assignsubmission_file_P1_astar.py": ("Cy_Young", False, None),   # Moodle
+    "HW2_dijk_attempt_2024-02-01-23-59-59_P1_astar.py":                         # Blackboard
+        ("dijk", False, datetime(2024, 2, 1, 23, 59, 59)),
+}
+
+
+@pytest.mark.parametrize("name", LMS_NAMES)
+def test_each_lms_name_gives_the_student_the_mark_and_the_time(tmp_path, name):
+    student, marked, time = LMS_NAMES[name]
+    (found,) = find(write(tmp_path / "download" / name)).values()
+    assert found.student == student  # never the late mark
+    assert found.path.name == name
+    assert (found.late_mark is not None) == marked
+    assert found.submitted_at == time
+    assert (found.late is not None) == marked  # no due date: only a mark says late
+
+
+def test_a_time_in_the_name_is_late_after_the_due_date(tmp_path):
+    download = lms_folder(tmp_path / "download")
+    early = find(download, due=parse_time("2024-02-02 00:00:00"))
+    assert early["dijk"].late is None
+    found = find(download, due=parse_time("2024-02-01 23:00:00"))
+    assert found["dijk"].late.seconds == 3599
+    assert found["bohr"].late.seconds is None  # Canvas says late, not by how much
+    assert found["adalovelace"].late is None
 
 
 def test_lms_pattern_is_configurable(tmp_path):

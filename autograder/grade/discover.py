@@ -13,14 +13,19 @@ Accepted, per argument (see ``docs/instructor-grading.md``):
 Nothing is dropped: a student without a gradable file still yields a
 :class:`Submission` (``path=None`` and a ``problem``), and two submissions
 that map to the same id both get a row, the second flagged as a duplicate.
+Each submission's lateness is judged (:mod:`.late`) from what the input
+says: an LMS late mark, or a time (nbgrader's ``timestamp.txt``, a
+Blackboard stamp) after the due date, when one is given.
 """
 
 from __future__ import annotations
 
 import tempfile
 from dataclasses import dataclass, field, replace
+from datetime import datetime
 from pathlib import Path
 
+from . import late
 from .archive import extract_zip
 from .layouts import Layout, from_folder, single_file
 from .lms import compile_patterns
@@ -47,7 +52,7 @@ class Discovery:
 
 def discover(arguments: list[str], assignment: str | None = None,
              lms_patterns: list[str] | None = None,
-             workspace: Path | None = None) -> Discovery:
+             workspace: Path | None = None, due: datetime | None = None) -> Discovery:
     """Return every submission found under ``arguments``, ids made unique.
 
     Parameters
@@ -61,6 +66,9 @@ def discover(arguments: list[str], assignment: str | None = None,
     workspace : Path, optional
         Where zips are extracted; a temporary folder if not given (then the
         caller must keep the returned paths alive no longer than that folder).
+    due : datetime, optional
+        The due date (naive UTC): a submission whose time is after it is late.
+        Without it only LMS late marks say a submission is late.
 
     Raises
     ------
@@ -72,7 +80,8 @@ def discover(arguments: list[str], assignment: str | None = None,
     found: list[Submission] = []
     for index, argument in enumerate(arguments):
         found.extend(_from_argument(Path(argument), layout, workspace / f"zip{index}"))
-    return Discovery(_unique(found), layout.warnings)
+    judged = [late.judge(submission, due) for submission in _unique(found)]
+    return Discovery(judged, layout.warnings)
 
 
 def _from_argument(path: Path, layout: Layout, scratch: Path) -> list[Submission]:

@@ -11,13 +11,15 @@
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from .lms import split_name
+from .late import parse_time
+from .lms import LmsName, split_name
 from .submission import FILENAME, IGNORED_DIRS, InputError, Submission, is_submission_name
 from .submission import safe_id as _safe_id
 
+TIMESTAMP = "timestamp.txt"  # nbgrader's collect writes the submission time here
 SHOWN_FILES = 6  # how many of a student's files a "no P1_astar.py" message lists
 DEFINES_ASTAR = re.compile(rb"^class[ \t]+AStar\b", re.MULTILINE)
 MAX_SCANNED = 1024 * 1024  # larger files are not read for a class AStar
@@ -46,7 +48,7 @@ def single_file(path: Path, layout: Layout) -> Submission:
     """A ``.py`` given by itself: the LMS login, the folder name or the stem is the id."""
     lms = split_name(path.name, layout.patterns)
     if lms is not None:
-        return Submission(_safe_id(lms.student), path, str(path))
+        return _from_lms(Submission(_safe_id(lms.student), path, str(path)), lms)
     name = path.parent.resolve().name if is_submission_name(path.name) else path.stem
     return Submission(_safe_id(name or path.stem), path, str(path))
 
@@ -125,7 +127,7 @@ def nbgrader_tree(submitted: Path, layout: Layout) -> list[Submission]:
         student = _safe_id(folder.name)
         target = folder / assignment
         if target.is_dir():
-            found.append(student_folder(target, student))
+            found.append(_with_timestamp(student_folder(target, student), target, layout))
         else:
             has = ", ".join(p.name for p in _dirs(folder)) or "nothing"
             found.append(Submission(student, None, str(folder),
@@ -137,11 +139,11 @@ def nbgrader_tree(submitted: Path, layout: Layout) -> list[Submission]:
 def class_folder(path: Path, layout: Layout) -> list[Submission]:
     """Student folders, LMS-renamed files and single ``.py`` files side by side."""
     found = [student_folder(child, _safe_id(child.name)) for child in _dirs(path)]
-    lms: dict[str, list[tuple[Path, str]]] = {}
+    lms: dict[str, list[tuple[Path, LmsName]]] = {}
     for file in _files(path, lambda name: True):
         name = split_name(file.name, layout.patterns)
         if name is not None:
-            lms.setdefault(_safe_id(name.student), []).append((file, name.uploaded))
+            lms.setdefault(_safe_id(name.student), []).append((file, name))
         elif file.suffix == ".py":
             found.append(single_file(file, layout))
         else:
@@ -151,14 +153,34 @@ def class_folder(path: Path, layout: Layout) -> list[Submission]:
     return found
 
 
-def _lms_student(student: str, entries: list[tuple[Path, str]]) -> list[Submission]:
-    graded = [file for file, uploaded in entries if is_submission_name(uploaded)]
+def _lms_student(student: str, entries: list[tuple[Path, LmsName]]) -> list[Submission]:
+    graded = [(file, name) for file, name in entries if is_submission_name(name.uploaded)]
     if graded:
-        return [Submission(student, file, str(file)) for file in graded]
-    uploaded = ", ".join(sorted(name for _, name in entries))
+        return [_from_lms(Submission(student, file, str(file)), name) for file, name in graded]
+    uploaded = ", ".join(sorted(name.uploaded for _, name in entries))
     return [Submission(student, None, str(entries[0][0].parent),
                        f"no {FILENAME} among the files of {student} in the download "
                        f"(uploaded: {uploaded})")]
+
+
+def _from_lms(submission: Submission, name: LmsName) -> Submission:
+    """``submission`` with what its LMS file name says about when it came."""
+    return replace(submission, submitted_at=name.submitted_at,
+                   time_source="the time in its file name" if name.submitted_at else None,
+                   late_mark=name.late_mark)
+
+
+def _with_timestamp(submission: Submission, folder: Path, layout: Layout) -> Submission:
+    """``submission`` with the time nbgrader's collect wrote next to it, if any."""
+    stamp = folder / TIMESTAMP
+    if not stamp.is_file():
+        return submission
+    try:
+        moment = parse_time(stamp.read_text(encoding="utf-8", errors="replace"))
+    except (OSError, ValueError) as error:
+        layout.warnings.append(f"ignored {stamp}: {error}")
+        return submission
+    return replace(submission, submitted_at=moment, time_source=f"nbgrader's {TIMESTAMP}")
 
 
 def _only_assignment(submitted: Path, students: list[Path]) -> str:
@@ -180,7 +202,7 @@ def _is_nbgrader_tree(path: Path, layout: Layout) -> bool:
     """``submitted/``, or student folders holding nbgrader's timestamp.txt files."""
     if path.name == "submitted" or layout.assignment is not None:
         return True
-    return any((sub / "timestamp.txt").is_file()
+    return any((sub / TIMESTAMP).is_file()
                for student in _dirs(path) for sub in _dirs(student))
 
 
