@@ -75,3 +75,31 @@ def test_records_keep_lateness_as_plain_data():
     assert late.from_record(late.as_record(found)) == late.Lateness(11.75, "handed in ...")
     assert late.as_record(None) is None and late.from_record(None) is None
 
+
+def test_grade_flags_late_files_and_a_later_due_date_clears_the_flag(tmp_path, capsys):
+    """``astar-kit grade --due`` end to end, on two files that fail fast (syntax errors)."""
+    import csv
+
+    from autograder.cli import main
+
+    download = tmp_path / "download"
+    download.mkdir()
+    for name in ("erin_late_1005_5005_P1_astar-1.py",
+                 "HW2_dijk_attempt_2024-02-01-23-59-59_P1_astar.py"):
+        (download / name).write_text("def (:\n")
+    args = ["grade", str(download), "--out", str(tmp_path / "out"), "--jobs", "1",
+            "--fixed-worlds"]
+
+    def late_columns() -> dict[str, tuple[str, str]]:
+        with open(tmp_path / "out" / "grades.csv", newline="") as handle:
+            return {r["student"]: (r["late"], r["seconds_late"]) for r in csv.DictReader(handle)}
+
+    assert main([*args, "--due", "2024-02-01 23:00:00 UTC"]) == 0
+    assert late_columns() == {"dijk": ("yes", "3599"), "erin": ("yes", "")}
+    out = capsys.readouterr().out
+    assert "late:     2: dijk (59 min 59 s), erin (late)" in out
+    assert main([*args, "--due", "2024-02-02 00:00:00 UTC"]) == 0
+    assert "2 already graded (skipped)" in capsys.readouterr().err
+    assert late_columns() == {"dijk": ("", ""), "erin": ("yes", "")}  # no regrade needed
+    assert main([*args, "--due", "next tuesday-ish"]) == 2
+    assert "--due" in capsys.readouterr().err

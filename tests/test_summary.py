@@ -114,3 +114,40 @@ def test_tests_csv_has_a_column_per_test(records):
     assert len(lines) == 1 + len(records)
     ada = next(line for line in lines if line.startswith("ada,"))
     assert ada.split(",")[1:] == [f"{t.points:g}" for t in all_tests()]
+
+
+def late_record(student: str, late: dict | None) -> dict:
+    data = record(student)
+    data["late"] = late
+    return data
+
+
+LATE = [late_record("ada", None),
+        late_record("bo", {"seconds": 11.75, "evidence": "handed in ..., due ..."}),
+        late_record("cy", {"seconds": None, "evidence": "the LMS marked the file late"})]
+
+
+def test_grades_csv_flags_late_rows_at_the_end_and_says_how_late():
+    lines = outputs.grades_csv(LATE).splitlines()
+    assert lines[0] == ("student,total,max,is_free,distance,get_neighbors,solve,integration,"
+                        "status,late,seconds_late")
+    assert [line.split(",")[-2:] for line in lines[1:]] == [
+        ["", ""], ["yes", "11.75"], ["yes", ""]]
+
+
+def test_the_summary_lists_the_late_submissions(tmp_path):
+    summary = class_summary(LATE)
+    assert [(r["student"], r["how"]) for r in summary["late"]] == [("bo", "11.75 s"),
+                                                                   ("cy", "late")]
+    assert [r["late"] for r in summary["rows"]] == ["", "11.75 s", "late"]
+    write_summary(tmp_path, LATE)
+    text = (tmp_path / "summary.md").read_text()
+    assert "| bo | 11.75 s | handed in ..., due ... |" in text
+    assert "| cy | late | the LMS marked the file late |" in text
+    page = (tmp_path / "summary.html").read_text()
+    assert "<h2>Late</h2>" in page and "11.75 s" in page
+
+
+def test_a_class_with_nobody_late_says_so(tmp_path, records):
+    write_summary(tmp_path, records)
+    assert "No submission is marked late" in (tmp_path / "summary.md").read_text()

@@ -29,7 +29,8 @@ from autograder.judge.placement import seed_for
 from autograder.sandbox.limits import Limits
 
 from . import reap
-from .outputs import read_record, write_class_files, write_student
+from .late import as_record
+from .outputs import RECORD, atomic_write, dumps, read_record, write_class_files, write_student
 from .records import digest, rubric_version, source_of
 from .submission import Submission
 from .workers import WorkerPool
@@ -91,12 +92,29 @@ def run_batch(submissions: list[Submission], out: Path, jobs: int, force: bool,
 
 
 def collect(out: Path, submissions: list[Submission]) -> list[dict]:
-    """The records of ``submissions``, sorted by student."""
+    """The records of ``submissions``, sorted by student, each with today's lateness."""
     records = [read_record(out, s.student) for s in submissions]
     missing = [s.student for s, r in zip(submissions, records, strict=True) if r is None]
     if missing:  # cannot happen unless the folder is changed under us; say so loudly
         print(f"astar-kit: no record for {', '.join(missing)}", file=sys.stderr)
-    return sorted((r for r in records if r is not None), key=lambda r: r["student"])
+    kept = [refresh_late(out, r, s) for s, r in zip(submissions, records, strict=True)
+            if r is not None]
+    return sorted(kept, key=lambda r: r["student"])
+
+
+def refresh_late(out: Path, record: dict, submission: Submission) -> dict:
+    """Return ``record`` with the submission's lateness, rewriting it if that changed.
+
+    Lateness depends on the due date and extensions, not on the file, so a
+    new due date updates the records of students already graded without
+    grading them again.
+    """
+    late = as_record(submission.late)
+    if record.get("late", "missing") == late:
+        return record
+    record = {**record, "late": late}
+    atomic_write(out / record["student"] / RECORD, dumps(record))
+    return record
 
 
 def _grade_all(todo: list[Submission], out: Path, jobs: int, limits: Limits,

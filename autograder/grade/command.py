@@ -24,16 +24,23 @@ What SUBMISSION can be (any mix, several at once):
                            traversal, size caps, __MACOSX skipped)
 
 LMS bulk downloads (files renamed after the student; --lms-pattern replaces these):
-  Canvas       <login>_<id>_<subid>_P1_astar.py   <login>_LATE_<id>_<subid>_P1_astar.py
+  Canvas       <login>_<id>_<subid>_P1_astar.py
+               <login>_late_<id>_<subid>_P1_astar.py  (or _LATE_: flagged late)
   Moodle       <Full Name>_<id>_assignsubmission_file_P1_astar.py
   Blackboard   <Assignment>_<login>_attempt_<YYYY-MM-DD-hh-mm-ss>_P1_astar.py
   The uploaded name may carry the suffix an LMS adds on re-upload:
-  P1_astar-1.py, P1_astar (2).py.
+  P1_astar-1.py, P1_astar (2).py. The late mark is never part of the id.
+
+Late: grades.csv's `late` and `seconds_late` columns and the summary's Late
+section show a Canvas late mark, and, with --due, every submission whose time
+(nbgrader's timestamp.txt, a Blackboard stamp) is after the due date.
 
 Every student gets a row in grades.csv: `no_submission` when there is nothing
 to grade (an empty folder, no P1_astar.py), `duplicate` (graded as <id>~2) when
 two submissions map to the same id. Rerunning resumes: finished students are
-skipped unless --force. See docs/instructor-grading.md.
+skipped unless --force. Exit status: 0 when every student found has a row, 1
+when one has none, 2 when the input cannot be read, 130 when interrupted.
+See docs/instructor-grading.md.
 """
 
 
@@ -69,19 +76,28 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--fixed-worlds", action="store_true",
                         help="grade every submission on the rubric's worlds as defined, "
                              "without a secret (a lookup table of the feedback then works)")
+    parser.add_argument("--due", metavar="TIME",
+                        help="the due date, e.g. '2030-01-01 17:00:00 UTC' or "
+                             "2030-01-01T09:00:00-08:00 (no zone: UTC, as nbgrader reads "
+                             "it): a submission handed in later is flagged late")
     parser.add_argument("--list", action="store_true",
                         help="only list the students found and where, then stop")
 
 
 def run(args: argparse.Namespace) -> int:
     from .discover import InputError, discover
+    from .late import parse_time
 
     if args.jobs < 1:
         return _fail("--jobs must be at least 1")
+    try:
+        due = parse_time(args.due) if args.due else None
+    except ValueError as error:
+        return _fail(f"--due: {error}")
     with tempfile.TemporaryDirectory(prefix="astar-kit-inputs-") as scratch:
         try:
             found = discover(args.submissions, args.assignment, args.lms_pattern,
-                             Path(scratch))
+                             Path(scratch), due=due)
         except InputError as error:
             return _fail(str(error))
         for warning in found.warnings:
@@ -126,7 +142,18 @@ def _grade(args: argparse.Namespace, submissions) -> int:
         return 130
     summary = write_summary(args.out, records)
     _print_ending(args.out, records, summary)
-    return 0
+    return _without_row(submissions, records)
+
+
+def _without_row(submissions, records: list[dict]) -> int:
+    """1, naming them, if a student found has no row; else 0."""
+    graded = {record["student"] for record in records}
+    missing = sorted(s.student for s in submissions if s.student not in graded)
+    if not missing:
+        return 0
+    print(f"astar-kit grade: {len(missing)} students have no grade: {', '.join(missing)}",
+          file=sys.stderr)
+    return 1
 
 
 def _saved(out: Path, submissions, secret: bytes | None) -> int:
@@ -161,8 +188,19 @@ def _print_ending(out: Path, records: list[dict], summary: Path) -> None:
     print(f"graded {len(records)} students; {len(attention)} need attention"
           + (": " + ", ".join(f"{r['student']} ({r['status']})" for r in attention[:8])
              + (", ..." if len(attention) > 8 else "") if attention else ""))
+    late = [r for r in records if r.get("late")]
+    if late:
+        print(f"late:     {len(late)}: " + ", ".join(
+            f"{r['student']} ({_how_late(r)})" for r in late[:8]) + (", ..." if len(late) > 8
+                                                                    else ""))
     print(f"grades:   {out / 'grades.csv'}  (per test: {out / 'tests.csv'})")
     print(f"summary:  {summary}")
+
+
+def _how_late(record: dict) -> str:
+    from .late import from_record
+
+    return from_record(record["late"]).describe()
 
 
 @contextmanager

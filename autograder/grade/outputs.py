@@ -16,7 +16,8 @@ from pathlib import Path
 
 from autograder.judge.rubric import GROUPS
 
-CSV_COLUMNS = ("student", "total", "max", *GROUPS, "status")
+# New columns go at the end: scripts read these files by position too.
+CSV_COLUMNS = ("student", "total", "max", *GROUPS, "status", "late", "seconds_late")
 RECORD = "grading.json"
 GRADES = "grades.csv"
 MATRIX = "tests.csv"
@@ -96,15 +97,29 @@ def read_record(out: Path, student: str) -> dict | None:
 
 
 def grades_csv(records: list[dict]) -> str:
-    """grades.csv: one row per student, a subtotal per stub, the status."""
+    """grades.csv: one row per student, a subtotal per stub, the status, and lateness.
+
+    ``late`` is ``yes`` for a late submission (empty otherwise), and
+    ``seconds_late`` says by how much when that is known (an LMS that only
+    marks a file late does not say).
+    """
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(CSV_COLUMNS)
     for record in sorted(records, key=lambda r: r["student"]):
         subtotals = [_number(record["subtotals"].get(group, 0)) for group in GROUPS]
         writer.writerow([record["student"], _number(record["total"]),
-                         _number(record["max"]), *subtotals, record["status"]])
+                         _number(record["max"]), *subtotals, record["status"],
+                         *_late_cells(record.get("late"))])
     return buffer.getvalue()
+
+
+def _late_cells(late: dict | None) -> tuple[str, str]:
+    if not late:
+        return "", ""
+    seconds = late.get("seconds")
+    # Not _number: weeks late are more seconds than %g shows exactly.
+    return "yes", "" if seconds is None else f"{seconds:.3f}".rstrip("0").rstrip(".")
 
 
 def tests_csv(records: list[dict]) -> str:

@@ -19,6 +19,7 @@ from autograder.judge.rubric import GROUPS, all_tests
 from autograder.sandbox.limits import Limits
 from autograder.sandbox.runner import run_request
 
+from .late import as_record
 from .submission import Submission
 
 MAX_SOURCE_BYTES = 1024 * 1024
@@ -93,6 +94,7 @@ def record_of(submission: Submission, source: bytes | None, result: SubmissionRe
         "origin": submission.origin,
         "note": submission.note,
         "duplicate_of": submission.duplicate_of,
+        "late": as_record(submission.late),
         "source_sha256": digest(source),
         "rubric": rubric_version(),
         "status": status,

@@ -13,6 +13,7 @@ from pathlib import Path
 
 from autograder.judge.rubric import GROUPS
 
+from .late import from_record
 from .outputs import test_names
 
 NOT_COUNTED = ("no_submission", "duplicate")
@@ -41,6 +42,7 @@ def class_summary(records: list[dict], out: Path | None = None) -> dict:
         "misconceptions": misconceptions(counted),
         "slowest": slowest(records),
         "attention": attention(records),
+        "late": late_rows(records),
         "rows": [_row(r, out) for r in sorted(records, key=lambda r: r["student"])],
     }
 
@@ -111,10 +113,23 @@ def attention(records: list[dict]) -> list[dict]:
     return rows
 
 
+def late_rows(records: list[dict]) -> list[dict]:
+    """The late submissions, how late (when known) and what says so, latest first."""
+    rows = []
+    for record in records:
+        late = from_record(record.get("late"))
+        if late is not None:
+            rows.append({"student": record["student"], "how": late.describe(),
+                         "seconds": late.seconds, "evidence": late.evidence})
+    return sorted(rows, key=lambda r: (-(r["seconds"] or 0.0), r["student"]))
+
+
 def _row(record: dict, out: Path | None) -> dict:
+    late = from_record(record.get("late"))
     return {"student": record["student"], "total": record["total"], "max": record["max"],
             "subtotals": [record["subtotals"].get(g, 0.0) for g in GROUPS],
             "status": record["status"], "seconds": record.get("seconds", 0.0),
+            "late": late.describe() if late else "",
             "link": _link(record["student"], out)}
 
 
