@@ -8,6 +8,7 @@ the real ``nbgrader generate_assignment`` once per module.
 from __future__ import annotations
 
 import json
+import logging
 import os
 import re
 import shutil
@@ -17,6 +18,7 @@ from pathlib import Path
 
 import nbformat
 import pytest
+from test_discover import LMS_NAMES
 
 from autograder.cli import main as astar_kit
 from autograder.judge.rubric import GROUPS, all_tests
@@ -282,6 +284,8 @@ def test_init_config_holds_every_setting_the_traps_need(tmp_path):
     assert names == ["GetGrades", "HideHiddenTests", "ClearStudentOutputs",
                      "CSSHTMLHeaderPreprocessor"]
     assert config.FileNameCollectorPlugin.valid_ext == [".ipynb", ".py"]
+    assert config.ZipCollectApp.collector_plugin == (
+        "autograder.nbgrader.collector.LmsCollectorPlugin")
 
 
 def test_init_config_leaves_the_owner_check_on_by_default(tmp_path):
@@ -297,16 +301,42 @@ def test_a_second_assignment_is_excluded_from_overwriting_too(tmp_path):
         ASSIGNMENT: ["P1_astar.py"], "hw2b": ["P1_astar.py"]}
 
 
+def collector(course: Path):
+    from autograder.nbgrader.collector import LmsCollectorPlugin
+
+    return LmsCollectorPlugin(config=load_config(course))
+
+
+EXTRACTED = "/srv/course/downloaded/hw2/extracted/submissions"  # nbgrader passes absolute paths
+
+
+@pytest.mark.parametrize("name", LMS_NAMES)
+def test_zip_collect_reads_each_lms_name_as_astar_kit_grade_does(tmp_path, name):
+    student, _, time = LMS_NAMES[name]  # the table test_discover checks astar-kit grade on
+    info = collector(init_course(tmp_path / "c")).collect(f"{EXTRACTED}/{name}")
+    assert info["student_id"] == student
+    assert info["file_id"] == "P1_astar.py"  # a re-upload lands under the graded name
+    assert info.get("timestamp") == time  # nbgrader writes timestamp.txt from it
+
+
 @pytest.mark.parametrize(("name", "student", "file_id"), [
-    ("jdoe_12345_67890_P1_astar.py", "jdoe", "P1_astar"),
-    ("jdoe_late_12345_67890_sim_astar.ipynb", "jdoe", "sim_astar"),
-    ("rroe_23456_78901_P1_astar-1.py", "rroe", "P1_astar"),  # an LMS re-upload
+    ("jdoe_late_12345_67890_sim_astar.ipynb", "jdoe", "sim_astar.ipynb"),
+    ("rroe_23456_78901_sim_astar-2.ipynb", "rroe", "sim_astar.ipynb"),  # an LMS re-upload
+    ("rroe_23456_78901_P1_astar (3).py", "rroe", "P1_astar.py"),
 ])
-def test_zip_collect_regexp_matches_absolute_lms_paths(tmp_path, name, student, file_id):
-    pattern = load_config(init_course(tmp_path / "c")).FileNameCollectorPlugin.named_regexp
-    match = re.match(pattern, f"/srv/course/downloaded/hw2/extracted/submissions/{name}")
-    assert match and match["student_id"] == student and match["file_id"] == file_id
-    assert re.match(pattern, name) is None  # a relative name is never what nbgrader passes
+def test_zip_collect_drops_re_upload_suffixes(tmp_path, name, student, file_id):
+    info = collector(init_course(tmp_path / "c")).collect(f"{EXTRACTED}/{name}")
+    assert (info["student_id"], info["file_id"]) == (student, file_id)
+
+
+def test_zip_collect_skips_what_is_no_submission(tmp_path, caplog):
+    plugin = collector(init_course(tmp_path / "c"))
+    assert plugin.collect(f"{EXTRACTED}/jdoe_12345_67890_notes.txt") is None  # not .py/.ipynb
+    with caplog.at_level(logging.WARNING):
+        assert plugin.collect(f"{EXTRACTED}/P1_astar.py") is None
+    assert "matches none of the LMS file-name patterns" in caplog.text
+    plugin.patterns = [r"hw2-(?P<student>[a-z]+)-"]  # the instructor's own, as --lms-pattern
+    assert plugin.collect(f"{EXTRACTED}/hw2-ada-P1_astar.py")["student_id"] == "ada"
 
 
 def test_init_refuses_to_replace_work_without_force(tmp_path, capsys):
