@@ -235,6 +235,22 @@ def test_feedback_never_fails_on_a_hidden_region_in_a_student_cell():
     assert run_feedback_filters(notebook).cells[0].source == ""
 
 
+def test_the_feedback_filters_take_the_html_exporters_shared_setting_quietly(caplog):
+    from nbgrader.preprocessors import ClearHiddenTests
+    from traitlets.config import Config
+
+    # What nbconvert's HTML exporter configures for every class it runs.
+    config = Config({"NbConvertBase": {"display_data_priority": ["text/plain"]}})
+    with caplog.at_level(logging.WARNING):
+        ClearHiddenTests(config=config)
+    assert "`display_data_priority` not recognized" in caplog.text  # nbgrader's own warns
+    caplog.clear()
+    with caplog.at_level(logging.WARNING):
+        HideHiddenTests(config=config)
+        ClearStudentOutputs(config=config)
+    assert "not recognized" not in caplog.text
+
+
 # -- init ----------------------------------------------------------------------------
 
 def test_init_writes_the_course_from_the_release_never_the_solution(tmp_path):
@@ -286,6 +302,17 @@ def test_init_config_holds_every_setting_the_traps_need(tmp_path):
     assert config.FileNameCollectorPlugin.valid_ext == [".ipynb", ".py"]
     assert config.ZipCollectApp.collector_plugin == (
         "autograder.nbgrader.collector.LmsCollectorPlugin")
+
+
+def test_init_config_keeps_nbgraders_sanitizing_steps_but_a_quieter_overwrite_cells(tmp_path):
+    from nbgrader.converters import Autograde
+    from nbgrader.preprocessors import OverwriteCells
+
+    from autograder.nbgrader.preprocessors import QuietOverwriteCells
+
+    configured = load_config(init_course(tmp_path / "course")).Autograde.sanitize_preprocessors
+    defaults = Autograde().sanitize_preprocessors  # nbgrader's own list
+    assert configured == [QuietOverwriteCells if p is OverwriteCells else p for p in defaults]
 
 
 def test_init_config_leaves_the_owner_check_on_by_default(tmp_path):
@@ -439,6 +466,32 @@ def test_verify_release_refuses_to_run_without_a_release_or_a_reference(tmp_path
     assert astar_kit(["nbgrader", "verify-release", str(course), "--solution",
                       str(tmp_path / "missing.py")]) == 2
     assert "--solution" in capsys.readouterr().err
+
+
+# -- autograde's sanitizing step ---------------------------------------------------------
+
+def test_overwrite_cells_warns_only_about_the_graded_cells_a_student_changed(course_copy,
+                                                                             caplog):
+    from autograder.nbgrader.preprocessors import QuietOverwriteCells
+
+    def sanitize(notebook):
+        resources = {"nbgrader": {"notebook": "sim_astar", "assignment": ASSIGNMENT,
+                                  "student": "kim",
+                                  "db_url": f"sqlite:///{course_copy / 'gradebook.db'}"}}
+        caplog.clear()
+        with caplog.at_level(logging.WARNING):
+            return QuietOverwriteCells().preprocess(notebook, resources)[0]
+
+    released = course_copy / "release" / ASSIGNMENT / cells.NOTEBOOK
+    restored = sanitize(nbformat.read(released, as_version=4))
+    assert "checksum" not in caplog.text
+    assert sum("run_cell" in c.source for c in restored.cells) == len(cells.grade_cells())
+    edited = nbformat.read(released, as_version=4)
+    next(c for c in edited.cells if c.get("id") == "astar_is_free").source = "15.0"
+    restored = sanitize(edited)
+    assert "Attribute 'checksum' for cell astar_is_free has changed" in caplog.text
+    assert caplog.text.count("has changed") == 1
+    assert "run_cell" in next(c for c in restored.cells if c.get("id") == "astar_is_free").source
 
 
 # -- the gradebook -------------------------------------------------------------------------

@@ -1,4 +1,4 @@
-"""nbgrader preprocessors of the course's feedback (``GenerateFeedback.preprocessors``).
+"""nbgrader preprocessors of the course: feedback filters, and a quieter OverwriteCells.
 
 nbgrader's own feedback shows the autograded notebook as it ran: the full
 source of hidden tests (restored at autograde) and their outputs, whose
@@ -13,16 +13,30 @@ score):
 2. :class:`ClearStudentOutputs`: no outputs of ungraded code cells, because
    during autograde a student's cell runs next to the kit and could print
    the hidden tests' sources into its own output.
+
+Autograde's sanitizing step uses :class:`QuietOverwriteCells` in place of
+nbgrader's ``OverwriteCells``: the same restoring of every locked cell, but
+no "checksum has changed" warning for a cell handed in exactly as it was
+released (its hidden tests are missing by design), so the warnings that
+remain are the cells a student did change.
 """
 
 from __future__ import annotations
 
 import nbformat
 from nbgrader import utils
-from nbgrader.preprocessors import ClearHiddenTests, NbGraderPreprocessor
+from nbgrader.preprocessors import ClearHiddenTests, NbGraderPreprocessor, OverwriteCells
+from traitlets import List
 
 from . import summary
 from .cells import cell_of
+
+# The HTML exporter configures display_data_priority for every nbconvert
+# class; nbgrader's preprocessors declare the trait without config=True, so
+# traitlets warns "not recognized" for each one that lacks it (nbgrader's
+# GetGrades declares it configurable for the same reason). Unused here.
+_DISPLAY_PRIORITY = ["text/html", "application/pdf", "text/latex", "image/svg+xml",
+                     "image/png", "image/jpeg", "text/plain"]
 
 
 class HideHiddenTests(ClearHiddenTests):
@@ -32,6 +46,8 @@ class HideHiddenTests(ClearHiddenTests):
     ungraded cell: in feedback such a region was written by the student,
     and failing would cost them their feedback.
     """
+
+    display_data_priority = List(_DISPLAY_PRIORITY).tag(config=True)
 
     def preprocess_cell(self, cell, resources, cell_index):
         if cell.cell_type not in ("code", "markdown"):
@@ -104,8 +120,41 @@ class ClearStudentOutputs(NbGraderPreprocessor):
     can import the kit and print its hidden tests.
     """
 
+    display_data_priority = List(_DISPLAY_PRIORITY).tag(config=True)
+
     def preprocess_cell(self, cell, resources, cell_index):
         if cell.cell_type == "code" and not utils.is_grade(cell):
             cell.outputs = []
             cell.execution_count = None
         return cell, resources
+
+
+class QuietOverwriteCells(OverwriteCells):
+    """nbgrader's OverwriteCells, silent about the checksum of a cell handed in as released.
+
+    Every released graded cell lacks its hidden tests, so nbgrader reports
+    its checksum as changed for every student and every cell: noise that
+    hides the one warning worth reading, a cell the student edited. That
+    report is kept (and the cell restored, as before); only a cell whose
+    source is the released one, the source cell with its hidden tests
+    removed, is logged at debug level instead.
+    """
+
+    def preprocess_cell(self, cell, resources, cell_index):
+        self._handed_in = cell.source  # what report_change compares, before it is restored
+        return super().preprocess_cell(cell, resources, cell_index)
+
+    def report_change(self, name, attr, old, new) -> None:
+        if attr == "checksum" and self._as_released(name):
+            self.log.debug("Cell %s is as released (without its hidden tests)", name)
+            return
+        super().report_change(name, attr, old, new)
+
+    def _as_released(self, grade_id: str) -> bool:
+        source = self.gradebook.find_source_cell(grade_id, self.notebook_id, self.assignment_id)
+        released = nbformat.v4.new_code_cell(source.source)
+        try:
+            ClearHiddenTests(parent=self)._remove_hidden_test_region(released)
+        except RuntimeError:  # unbalanced markers in the source: not ours to judge
+            return False
+        return released.source == self._handed_in
