@@ -549,3 +549,54 @@ def test_kit_autograde_stops_before_grading_when_the_gradebook_cannot_take_score
     assert not (course / "astar-kit").exists()
     assert astar_kit(["nbgrader", "autograde", str(tmp_path)]) == 2  # not a course
     assert "nbgrader_config.py" in capsys.readouterr().err
+
+
+def test_kit_autograde_exits_1_when_a_student_ends_without_a_grade(tmp_path, capsys,
+                                                                   monkeypatch):
+    from autograder.nbgrader import autograde
+
+    course = init_course(tmp_path / "course")
+    (course / "submitted" / "kim" / ASSIGNMENT).mkdir(parents=True)
+    # What the command sees when the gradebook lacks kim's grade after the run.
+    monkeypatch.setattr(autograde, "autograde", lambda *args: autograde.Autograded(
+        [], [], tmp_path, {}, ["kim"]))
+    assert astar_kit(["nbgrader", "autograde", str(course)]) == 1
+    assert "1 students have no grade in the gradebook: kim" in capsys.readouterr().err
+
+
+# -- a submission without the notebook -----------------------------------------------------
+
+def submit_files(course: Path, student: str, files: dict[str, bytes]) -> Path:
+    folder = course / "submitted" / student / ASSIGNMENT
+    folder.mkdir(parents=True)
+    for name, data in files.items():
+        (folder / name).write_bytes(data)
+    return folder
+
+
+def test_the_config_gives_a_submission_without_the_notebook_the_released_one(course_copy,
+                                                                              capsys):
+    from autograder.nbgrader.autograde import find_submissions
+    from autograder.nbgrader.drivers import supplied_reason
+    from autograder.nbgrader.gradebook import course_directory
+
+    released = (course_copy / "release" / ASSIGNMENT / cells.NOTEBOOK).read_bytes()
+    gus = submit_files(course_copy, "gus", {"P1_astar.py": SOLUTION.read_bytes()})
+    hal = submit_files(course_copy, "hal", {"notes.txt": b"I ran out of time"})
+    ann = submit_files(course_copy, "ann", {"P1_astar.py": b"", cells.NOTEBOOK: released})
+    load_config(course_copy)  # what every nbgrader command does first
+    err = capsys.readouterr().err
+    assert f"gus, hw2: no {cells.NOTEBOOK} was handed in" in err and "hal, hw2:" in err
+    assert "ann" not in err
+    assert supplied_reason(gus).endswith("so that P1_astar.py is graded")
+    assert supplied_reason(hal).startswith("neither")
+    assert supplied_reason(ann) is None and (ann / cells.NOTEBOOK).read_bytes() == released
+    supplied = nbformat.read(gus / cells.NOTEBOOK, as_version=4)
+    assert [c.source for c in supplied.cells] == [
+        c.source for c in nbformat.read(course_copy / "release" / ASSIGNMENT / cells.NOTEBOOK,
+                                        as_version=4).cells]
+    load_config(course_copy)
+    assert capsys.readouterr().err == ""  # once only
+    notes = {s.student: s.note for s in find_submissions(course_directory(course_copy),
+                                                         ASSIGNMENT)}
+    assert notes == {"ann": None, "gus": supplied_reason(gus), "hal": None}

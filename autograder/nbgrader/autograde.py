@@ -6,7 +6,8 @@ P1_astar.py``, with the kit's batch grader (parallel, sandboxed, resumable),
 then hands the scores to nbgrader, in steps:
 
 1. :func:`find_submissions`: one Submission per student folder of the
-   assignment (a folder without ``P1_astar.py`` still gets a row, at 0);
+   assignment (a folder without ``P1_astar.py`` still gets a row, at 0),
+   noting a notebook the course config supplied (:mod:`.drivers`);
 2. :func:`autograder.grade.batch.run_batch` into
    ``<course>/astar-kit/<assignment>/`` (per-student records, results.json
    and feedback, grades.csv), plus the class summary, as ``astar-kit grade``
@@ -16,38 +17,84 @@ then hands the scores to nbgrader, in steps:
 4. :func:`write_report_notebooks`: for a student nbgrader has not
    autograded, the released notebook with the kit's report in each graded
    cell, at ``autograded/<student>/<assignment>/``, where formgrader looks
-   for it and ``nbgrader generate_feedback`` reads it.
+   for it and ``nbgrader generate_feedback`` reads it;
+5. :func:`autograder.nbgrader.gradebook.gradebook_entries`: what each
+   student ended with, so that one without a grade is reported.
 """
 
 from __future__ import annotations
 
 import os
+from dataclasses import dataclass
 from pathlib import Path
 
 import nbformat
 
 from . import summary
 from .cells import NOTEBOOK, SUBMISSION, cell_of
-from .gradebook import course_directory, require_assignment, write_scores
+from .drivers import supplied_reason
+from .gradebook import (
+    GradebookEntry,
+    course_directory,
+    gradebook_entries,
+    require_assignment,
+    write_scores,
+)
 
 OUTPUT = "astar-kit"
+
+
+@dataclass
+class Autograded:
+    """What :func:`autograde` did.
+
+    Attributes
+    ----------
+    records : list of dict
+        The kit's record of each student.
+    reports : list of str
+        The students who got a report notebook.
+    out : Path
+        Where the kit's results went.
+    entries : dict
+        Student -> what the gradebook holds for them now.
+    students : list of str
+        Every student with a submission folder of the assignment.
+    """
+
+    records: list[dict]
+    reports: list[str]
+    out: Path
+    entries: dict[str, GradebookEntry]
+    students: list[str]
+
+    @property
+    def ungraded(self) -> list[str]:
+        """The students who handed something in but hold no full grade in the gradebook."""
+        return sorted(s for s in self.students
+                      if s not in self.entries or not self.entries[s].scored)
+
+
+def submission_folders(coursedir, assignment: str) -> dict[str, Path]:
+    """Student -> their ``submitted/<student>/<assignment>/`` folder, for those who have one."""
+    submitted = Path(coursedir.root) / coursedir.submitted_directory
+    students = sorted(p.name for p in submitted.iterdir() if p.is_dir()) \
+        if submitted.is_dir() else []
+    folders = {student: Path(coursedir.format_path(coursedir.submitted_directory, student,
+                                                   assignment)) for student in students}
+    return {student: folder for student, folder in folders.items() if folder.is_dir()}
 
 
 def find_submissions(coursedir, assignment: str) -> list:
     """Return a Submission for each student folder of ``assignment`` under ``submitted/``."""
     from autograder.grade.discover import Submission
 
-    submitted = Path(coursedir.root) / coursedir.submitted_directory
-    students = sorted(p.name for p in submitted.iterdir() if p.is_dir()) \
-        if submitted.is_dir() else []
     found = []
-    for student in students:
-        folder = Path(coursedir.format_path(coursedir.submitted_directory, student, assignment))
-        if not folder.is_dir():
-            continue  # this student did not submit this assignment
+    for student, folder in submission_folders(coursedir, assignment).items():
         module = folder / SUBMISSION
         if module.is_file():
-            found.append(Submission(student, module, str(module)))
+            found.append(Submission(student, module, str(module),
+                                    note=supplied_reason(folder)))
         else:
             found.append(Submission(student, None, str(folder),
                                     problem=f"no {SUBMISSION} in the submission"))
@@ -101,17 +148,8 @@ def write_report_notebooks(coursedir, assignment: str, records: list[dict]) -> l
 
 
 def autograde(course_dir: Path, assignment: str, jobs: int, force: bool = False,
-              progress=None) -> tuple[list[dict], list[str], Path]:
+              progress=None) -> Autograded:
     """Grade every submission of ``assignment`` and write the gradebook.
-
-    Returns
-    -------
-    records : list of dict
-        The kit's record of each student.
-    reports : list of str
-        The students who got a report notebook.
-    out : Path
-        Where the kit's results went.
 
     Raises
     ------
@@ -122,11 +160,14 @@ def autograde(course_dir: Path, assignment: str, jobs: int, force: bool = False,
     from autograder.grade.report import write_summary
 
     coursedir = course_directory(course_dir)
-    require_assignment(Path(coursedir.root), assignment)
+    root = Path(coursedir.root)
+    require_assignment(root, assignment)
     submissions = find_submissions(coursedir, assignment)
-    out = Path(coursedir.root) / OUTPUT / assignment
+    out = root / OUTPUT / assignment
     records = run_batch(submissions, out, jobs, force, progress=progress)
     write_summary(out, records)
-    write_scores(Path(coursedir.root), assignment, records)
+    write_scores(root, assignment, records)
     reports = write_report_notebooks(coursedir, assignment, records)
-    return records, reports, out
+    students = [s.student for s in submissions]
+    return Autograded(records, reports, out, gradebook_entries(root, assignment, students),
+                      students)

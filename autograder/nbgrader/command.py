@@ -1,8 +1,10 @@
 """``astar-kit nbgrader {init,verify-release,autograde}``: the homework as an nbgrader course.
 
-Exit status: 0 on success; 1 when ``verify-release`` finds a leak; 2 when
-the command cannot do its job (missing course, release or reference,
-files in the way, a gradebook that does not hold the assignment).
+Exit status: 0 on success; 1 when ``verify-release`` finds a leak, or when
+``autograde`` leaves a student who handed something in without a grade in
+the gradebook; 2 when the command cannot do its job (missing course,
+release or reference, files in the way, a gradebook that does not hold the
+assignment).
 """
 
 from __future__ import annotations
@@ -157,13 +159,34 @@ def _run_autograde(args: argparse.Namespace) -> int:
                          f"{args.course / 'submitted'}/ (run `nbgrader collect` or "
                          "`nbgrader zip_collect` first)")
         with reporter(count) as progress:
-            records, reports, out = autograde(args.course, args.assignment, args.jobs,
-                                              args.force, progress)
+            done = autograde(args.course, args.assignment, args.jobs, args.force, progress)
     except GradebookError as error:
         return _fail(str(error))
-    print(f"graded {len(records)} submissions of {args.assignment}; the kit's results are in "
-          f"{out}/, the scores in the gradebook")
-    if reports:
-        print(f"  wrote report notebooks for formgrader and feedback: {', '.join(reports)}")
+    _print_outcome(done, args.assignment)
+    if done.ungraded:
+        return _fail(f"{len(done.ungraded)} students have no grade in the gradebook: "
+                     f"{', '.join(done.ungraded)}", status=1)
     print(f"next: nbgrader export (totals), nbgrader generate_feedback {args.assignment}")
     return 0
+
+
+def _print_outcome(done, assignment: str) -> None:
+    """Say what the instructor must know: where things are, who is late, who needs a look."""
+    from autograder.grade.late import from_record
+
+    print(f"graded {len(done.records)} submissions of {assignment}; the kit's results are in "
+          f"{done.out}/ (summary.html), the scores in the gradebook")
+    if done.reports:
+        print(f"  wrote report notebooks for formgrader and feedback: {', '.join(done.reports)}")
+    for record in done.records:
+        entry = done.entries.get(record["student"])
+        late = from_record(record.get("late"))
+        if late is not None:
+            penalty = f"; late penalty {entry.penalty:g} points" if entry else ""
+            print(f"  late: {record['student']} by {late.describe()}: {late.evidence}{penalty}")
+    attention = [r for r in done.records if r["status"] != "ok" or r.get("note")]
+    if attention:
+        shown = ", ".join(f"{r['student']} ({r.get('note') or r['status']})"
+                          for r in attention[:8])
+        print(f"  {len(attention)} need attention: {shown}" + (", ..." if len(attention) > 8
+                                                              else ""))

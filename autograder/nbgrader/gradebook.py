@@ -17,6 +17,9 @@ gradebook so that formgrader, ``nbgrader generate_feedback`` and
 5. each grade gets ``auto_score`` and ``needs_manual_grade = False`` (a new
    Grade row needs manual grading by default).
 
+:func:`gradebook_entries` reads back what a student ended with, so the
+command can say who has no grade.
+
 ``nbgrader autograde --force`` run later replaces these ``auto_score`` values
 with its own; run ``astar-kit nbgrader autograde`` again after it.
 """
@@ -47,15 +50,14 @@ class KitCell:
     max_score: float
 
 
-def course_directory(course_dir: Path):
-    """Return nbgrader's ``CourseDirectory`` of the course, configured by its config file.
+def course_config(course_dir: Path):
+    """Return the course's config, read from its ``nbgrader_config.py`` as nbgrader reads it.
 
     Raises
     ------
     GradebookError
         If the course has no ``nbgrader_config.py``.
     """
-    from nbgrader.coursedir import CourseDirectory
     from traitlets.config.loader import PyFileConfigLoader
 
     course_dir = Path(course_dir).resolve()
@@ -63,10 +65,24 @@ def course_directory(course_dir: Path):
         raise GradebookError(f"{course_dir / CONFIG} is missing: not an nbgrader course "
                              "(write one with `astar-kit nbgrader init`)")
     config = PyFileConfigLoader(CONFIG, path=str(course_dir)).load_config()
-    coursedir = CourseDirectory(config=config)
     if "root" not in config.get("CourseDirectory", {}):
-        coursedir.root = str(course_dir)
-    return coursedir
+        config.CourseDirectory.root = str(course_dir)
+    return config
+
+
+def course_directory(course_dir: Path, config=None):
+    """Return nbgrader's ``CourseDirectory`` of the course, configured by its config file.
+
+    ``config`` is the course's config when the caller has read it already.
+
+    Raises
+    ------
+    GradebookError
+        If the course has no ``nbgrader_config.py``.
+    """
+    from nbgrader.coursedir import CourseDirectory
+
+    return CourseDirectory(config=config or course_config(course_dir))
 
 
 def kit_cells(gradebook, assignment: str) -> list[KitCell]:
@@ -191,6 +207,58 @@ def write_scores(course_dir: Path, assignment: str, records: Iterable[dict]) -> 
                 grade.needs_manual_grade = False
         gradebook.db.commit()
     return list(scores)
+
+
+@dataclass(frozen=True)
+class GradebookEntry:
+    """What the gradebook holds for one student's submission of an assignment.
+
+    Attributes
+    ----------
+    scored : bool
+        Whether every one of the kit's cells has a score.
+    score : float
+        The total before any penalty.
+    penalty : float
+        The late penalty.
+    seconds_late : float
+        nbgrader's ``total_seconds_late``.
+    """
+
+    scored: bool
+    score: float
+    penalty: float
+    seconds_late: float
+
+
+def gradebook_entries(course_dir: Path, assignment: str,
+                      students: Iterable[str]) -> dict[str, GradebookEntry]:
+    """Student -> their entry, for each of ``students`` the gradebook has a submission of."""
+    from nbgrader.api import MissingEntry
+
+    entries = {}
+    with open_gradebook(course_directory(course_dir)) as gradebook:
+        cells = kit_cells(gradebook, assignment)
+        for student in students:
+            try:
+                submission = gradebook.find_submission(assignment, student)
+            except MissingEntry:
+                continue
+            scored = all(_has_score(gradebook, cell, assignment, student) for cell in cells)
+            entries[student] = GradebookEntry(scored, submission.score,
+                                              submission.late_submission_penalty,
+                                              submission.total_seconds_late)
+    return entries
+
+
+def _has_score(gradebook, cell: KitCell, assignment: str, student: str) -> bool:
+    from nbgrader.api import MissingEntry
+
+    try:
+        grade = gradebook.find_grade(cell.grade_id, cell.notebook, assignment, student)
+    except MissingEntry:
+        return False
+    return grade.score is not None
 
 
 def require_assignment(course_dir: Path, assignment: str) -> list[KitCell]:
