@@ -7,6 +7,7 @@ the real ``nbgrader generate_assignment`` once per module.
 
 from __future__ import annotations
 
+import csv
 import json
 import logging
 import os
@@ -302,6 +303,8 @@ def test_init_config_holds_every_setting_the_traps_need(tmp_path):
     assert config.FileNameCollectorPlugin.valid_ext == [".ipynb", ".py"]
     assert config.ZipCollectApp.collector_plugin == (
         "autograder.nbgrader.collector.LmsCollectorPlugin")
+    assert config.AssignLatePenalties.plugin_class == "autograder.nbgrader.late.LatePenalty"
+    assert config.ExportApp.plugin_class == "autograder.nbgrader.export.LateCsvExportPlugin"
 
 
 def test_init_config_keeps_nbgraders_sanitizing_steps_but_a_quieter_overwrite_cells(tmp_path):
@@ -600,3 +603,74 @@ def test_the_config_gives_a_submission_without_the_notebook_the_released_one(cou
     notes = {s.student: s.note for s in find_submissions(course_directory(course_copy),
                                                          ASSIGNMENT)}
     assert notes == {"ann": None, "gus": supplied_reason(gus), "hal": None}
+
+
+# -- late submissions ----------------------------------------------------------------------
+
+def late_penalty(percent: dict, seconds: float, assignment: str = ASSIGNMENT,
+                 score: float = 50.0):
+    """The penalty the course's late plugin gives, set up as nbgrader's autograde sets it up."""
+    from nbgrader.preprocessors import AssignLatePenalties
+    from traitlets.config import Config
+
+    from autograder.nbgrader.late import LatePenalty
+
+    config = Config({"AssignLatePenalties": {"plugin_class": LatePenalty},
+                     "LatePenalty": {"percent_per_day": percent}})
+    assigner = AssignLatePenalties(config=config)
+    assigner.assignment_id = assignment
+    assigner.init_plugin()
+    return assigner.plugin_inst.late_submission_penalty("kim", score, seconds)
+
+
+def test_the_late_plugin_takes_a_share_per_started_day_of_its_assignment():
+    assert late_penalty({ASSIGNMENT: 10}, 30) == pytest.approx(5.0)
+    assert late_penalty({ASSIGNMENT: 10}, 25 * 3600) == pytest.approx(10.0)
+    assert late_penalty({ASSIGNMENT: 60}, 3 * 86400) == pytest.approx(50.0)  # all, no more
+    assert late_penalty({"hw9": 10}, 30) is None  # not listed: nbgrader's "none"
+
+
+def late_course(course: Path) -> Path:
+    """The course due 2030-01-01 17:00 UTC at 10 % a day; kim hands in 30 s late, lee on time."""
+    from nbgrader.api import Gradebook
+
+    with open(course / CONFIG, "a") as handle:
+        handle.write(f"c.LatePenalty.percent_per_day = {{{ASSIGNMENT!r}: 10}}\n")
+    with Gradebook(f"sqlite:///{course / 'gradebook.db'}", "aa274") as gradebook:
+        gradebook.update_or_create_assignment(ASSIGNMENT, duedate="2030-01-01 17:00:00 UTC")
+    for student, stamp in (("kim", "2030-01-01 17:00:30.000000 UTC"),
+                           ("lee", "2030-01-01 16:59:00.000000 UTC")):
+        submit_files(course, student, {"timestamp.txt": stamp.encode()})
+    return course
+
+
+def test_the_kits_autograde_gives_the_late_penalty_nbgraders_would(course_copy):
+    from autograder.nbgrader.autograde import read_lateness
+    from autograder.nbgrader.gradebook import course_directory, gradebook_entries
+
+    course = late_course(course_copy)
+    late = read_lateness(course_directory(course), ASSIGNMENT)
+    assert list(late) == ["kim"] and late["kim"].seconds == 30
+    write_scores(course, ASSIGNMENT, [record("kim", 0.5), record("lee", 1)])
+    entries = gradebook_entries(course, ASSIGNMENT, ["kim", "lee", "nobody"])
+    assert set(entries) == {"kim", "lee"}
+    assert (entries["kim"].score, entries["kim"].penalty) == (50, pytest.approx(5.0))
+    assert entries["kim"].seconds_late == 30 and entries["kim"].scored
+    assert (entries["lee"].penalty, entries["lee"].seconds_late) == (0, 0)
+
+
+def test_export_says_who_is_late_and_by_how_much(course_copy, tmp_path):
+    from nbgrader.api import Gradebook
+
+    from autograder.nbgrader.export import LateCsvExportPlugin
+
+    course = late_course(course_copy)
+    write_scores(course, ASSIGNMENT, [record("kim", 1), record("lee", 1)])
+    with Gradebook(f"sqlite:///{course / 'gradebook.db'}", "aa274") as gradebook:
+        gradebook.update_or_create_student("max")  # in the class, never handed in
+        LateCsvExportPlugin(to=str(tmp_path / "grades.csv")).export(gradebook)
+    rows = {r["student_id"]: r for r in csv.DictReader(open(tmp_path / "grades.csv"))}
+    assert list(next(iter(rows.values())))[-4:] == ["score", "max_score", "late", "seconds_late"]
+    assert (rows["kim"]["late"], rows["kim"]["seconds_late"]) == ("yes", "30")
+    assert float(rows["kim"]["late_submission_penalty"]) == pytest.approx(10.0)
+    assert (rows["lee"]["late"], rows["max"]["late"]) == ("", "")

@@ -7,7 +7,8 @@ then hands the scores to nbgrader, in steps:
 
 1. :func:`find_submissions`: one Submission per student folder of the
    assignment (a folder without ``P1_astar.py`` still gets a row, at 0),
-   noting a notebook the course config supplied (:mod:`.drivers`);
+   noting a notebook the course config supplied (:mod:`.drivers`) and how
+   late each is by the gradebook's due date (:func:`.late.lateness`);
 2. :func:`autograder.grade.batch.run_batch` into
    ``<course>/astar-kit/<assignment>/`` (per-student records, results.json
    and feedback, grades.csv), plus the class summary, as ``astar-kit grade``
@@ -37,6 +38,7 @@ from .gradebook import (
     GradebookEntry,
     course_directory,
     gradebook_entries,
+    open_gradebook,
     require_assignment,
     write_scores,
 )
@@ -85,20 +87,34 @@ def submission_folders(coursedir, assignment: str) -> dict[str, Path]:
     return {student: folder for student, folder in folders.items() if folder.is_dir()}
 
 
-def find_submissions(coursedir, assignment: str) -> list:
-    """Return a Submission for each student folder of ``assignment`` under ``submitted/``."""
+def find_submissions(coursedir, assignment: str, late: dict | None = None) -> list:
+    """Return a Submission for each student folder of ``assignment`` under ``submitted/``.
+
+    ``late`` maps a student to their lateness (:func:`.late.lateness`).
+    """
     from autograder.grade.discover import Submission
 
+    late = late or {}
     found = []
     for student, folder in submission_folders(coursedir, assignment).items():
         module = folder / SUBMISSION
         if module.is_file():
             found.append(Submission(student, module, str(module),
-                                    note=supplied_reason(folder)))
+                                    note=supplied_reason(folder), late=late.get(student)))
         else:
             found.append(Submission(student, None, str(folder),
-                                    problem=f"no {SUBMISSION} in the submission"))
+                                    problem=f"no {SUBMISSION} in the submission",
+                                    late=late.get(student)))
     return found
+
+
+def read_lateness(coursedir, assignment: str) -> dict:
+    """Student -> how late, for each late submission of ``assignment`` (gradebook's due date)."""
+    from .late import lateness
+
+    students = list(submission_folders(coursedir, assignment))
+    with open_gradebook(coursedir) as gradebook:
+        return lateness(coursedir, gradebook, assignment, students)
 
 
 def report_notebook(released: nbformat.NotebookNode, record: dict) -> nbformat.NotebookNode:
@@ -162,7 +178,7 @@ def autograde(course_dir: Path, assignment: str, jobs: int, force: bool = False,
     coursedir = course_directory(course_dir)
     root = Path(coursedir.root)
     require_assignment(root, assignment)
-    submissions = find_submissions(coursedir, assignment)
+    submissions = find_submissions(coursedir, assignment, read_lateness(coursedir, assignment))
     out = root / OUTPUT / assignment
     records = run_batch(submissions, out, jobs, force, progress=progress)
     write_summary(out, records)

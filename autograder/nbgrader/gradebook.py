@@ -15,7 +15,10 @@ gradebook so that formgrader, ``nbgrader generate_feedback`` and
    needed (``add_submission`` mirrors every notebook and grade cell, so no
    nbgrader autograde has to run first);
 5. each grade gets ``auto_score`` and ``needs_manual_grade = False`` (a new
-   Grade row needs manual grading by default).
+   Grade row needs manual grading by default);
+6. each notebook gets the late penalty of the course's late plugin
+   (:func:`autograder.nbgrader.late.assign_late_penalties`), as nbgrader's
+   autograde would give it.
 
 :func:`gradebook_entries` reads back what a student ended with, so the
 command can say who has no grade.
@@ -192,7 +195,10 @@ def write_scores(course_dir: Path, assignment: str, records: Iterable[dict]) -> 
         If the gradebook does not hold the assignment's kit cells, or a
         record does not fit them; nothing is written then.
     """
-    coursedir = course_directory(course_dir)
+    from .late import assign_late_penalties
+
+    config = course_config(course_dir)
+    coursedir = course_directory(course_dir, config)
     with open_gradebook(coursedir) as gradebook:
         cells = kit_cells(gradebook, assignment)
         # Every record is checked before the first write (nbgrader's API
@@ -205,6 +211,9 @@ def write_scores(course_dir: Path, assignment: str, records: Iterable[dict]) -> 
                 grade = gradebook.find_grade(cell.grade_id, cell.notebook, assignment, student)
                 grade.auto_score = cell_score[cell.grade_id]
                 grade.needs_manual_grade = False
+        gradebook.db.commit()  # the penalties are a share of the scores just written
+        for student in scores:
+            assign_late_penalties(config, gradebook, assignment, student)
         gradebook.db.commit()
     return list(scores)
 
