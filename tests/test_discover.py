@@ -356,6 +356,16 @@ def test_list_shows_the_derived_ids(tmp_path, capsys):
     assert not (tmp_path / "o").exists()
 
 
+def test_grade_exits_1_when_a_student_found_has_no_row(capsys):
+    from autograder.grade.command import _without_row
+    from autograder.grade.submission import Submission
+
+    found = [Submission("ada", None, "x"), Submission("bo", None, "y")]
+    assert _without_row(found, [{"student": "ada"}]) == 1
+    assert "1 students have no grade: bo" in capsys.readouterr().err
+    assert _without_row(found, [{"student": "ada"}, {"student": "bo"}]) == 0
+
+
 def test_help_documents_the_lms_patterns(capsys):
     with pytest.raises(SystemExit):
         main(["grade", "--help"])
