@@ -1,17 +1,20 @@
 """The whole nbgrader cycle, with nbgrader's real commands, a local exchange and fake students.
 
-Four students submit through the exchange: alice hands in the reference
+Five students submit through the exchange: alice hands in the reference
 solution, bob the untouched skeleton, carol the reference with a Manhattan
-heuristic, dave the reference with a squared distance and a notebook whose
-autograded cells he edited, deleted, re-pointed and stripped of their
-metadata, plus a cell that patches ``subprocess.run`` and prints the
-judge's source. nbgrader must restore every graded cell, grade each
-student's own ``P1_astar.py`` and export exactly the kit's scores; the
+heuristic (after the due date, at 10 % a day), dave the reference with a
+squared distance and a notebook whose autograded cells he edited, deleted,
+re-pointed and stripped of their metadata, plus a cell that patches
+``subprocess.run`` and prints the judge's source, and nora the reference
+without the notebook (she deleted it). nbgrader must restore every graded
+cell, grade each student's own ``P1_astar.py`` (nora's too) and export
+exactly the kit's scores, with carol flagged late and penalised; the
 feedback each student fetches must show the per-test report and nothing
-of the hidden tests.
+of the hidden tests; the run's log must hold no known noise.
 
 A second course takes an LMS bulk download through ``nbgrader zip_collect``
-and grades it with ``astar-kit nbgrader autograde`` (the kit's parallel
+(Canvas names with either late mark, a Blackboard name with its time) and
+grades it with ``astar-kit nbgrader autograde`` (the kit's parallel
 grader, written into the gradebook) before ``nbgrader export``.
 
 These are the slowest tests of the suite (every nbgrader command starts in
@@ -25,10 +28,13 @@ from __future__ import annotations
 import csv
 import io
 import json
+import math
 import re
+import subprocess
 import zipfile
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from datetime import datetime, timedelta, timezone
 from pathlib import Path
 
 import nbformat
@@ -45,6 +51,8 @@ from test_nbgrader import (
 from autograder.cli import main as astar_kit
 from autograder.judge.engine import SubmissionResult, grade_source
 from autograder.nbgrader import cells, leaks
+from autograder.nbgrader.course import CONFIG
+from autograder.nbgrader.drivers import supplied_reason
 
 pytestmark = pytest.mark.slow
 
@@ -67,8 +75,13 @@ SQUARED = patched(
     "return float(np.linalg.norm(np.asarray(x1, dtype=float) - np.asarray(x2, dtype=float)))",
     "return float(np.sum((np.asarray(x1, dtype=float) - np.asarray(x2, dtype=float)) ** 2))")
 # student -> the P1_astar.py they hand in (None: they submit what they fetched)
-MODULES = {"alice": REFERENCE, "bob": None, "carol": MANHATTAN, "dave": SQUARED}
+MODULES = {"alice": REFERENCE, "bob": None, "carol": MANHATTAN, "dave": SQUARED,
+           "nora": REFERENCE}
 TAMPERER = "dave"
+LATE = "carol"  # submits after the due date, which is set once the others have submitted
+NOTEBOOKLESS = "nora"  # deletes sim_astar.ipynb and submits P1_astar.py alone
+PERCENT_PER_DAY = 10
+PENALTY = f"c.LatePenalty.percent_per_day = {{{ASSIGNMENT!r}: {PERCENT_PER_DAY}}}\n"
 
 
 def kit_results(modules: dict[str, str]) -> dict[str, object]:
@@ -128,8 +141,17 @@ def work_and_submit(root: Path, student: str) -> Path:
         (folder / ASSIGNMENT / "P1_astar.py").write_text(MODULES[student])
     if student == TAMPERER:
         tamper(folder / ASSIGNMENT / cells.NOTEBOOK)
+    if student == NOTEBOOKLESS:
+        (folder / ASSIGNMENT / cells.NOTEBOOK).unlink()
     nbgrader("submit", ASSIGNMENT, cwd=folder)
     return folder
+
+
+def due_now() -> str:
+    """A due date after every submission so far: the next whole second but one, in UTC."""
+    now = datetime.now(timezone.utc)
+    due = now.replace(microsecond=0) + timedelta(seconds=2)
+    return due.strftime("%Y-%m-%d %H:%M:%S UTC")
 
 
 def exported(course: Path) -> dict[str, dict[str, str]]:
@@ -152,6 +174,7 @@ class Cycle:
     students: dict[str, Path]
     expected: dict[str, SubmissionResult]
     grades: dict[str, dict[str, str]]
+    logs: dict[str, subprocess.CompletedProcess]  # command -> what it printed
 
 
 @pytest.fixture(scope="module")
@@ -160,20 +183,25 @@ def cycle(tmp_path_factory) -> Cycle:
     expected = kit_results({s: text or SKELETON for s, text in MODULES.items()})
     course = generated_course(root / "course", "--exchange", str(root / "exchange"),
                               "--same-user")
+    with open(course / CONFIG, "a") as handle:  # the late penalty docs/nbgrader.md shows
+        handle.write(PENALTY)
     assert astar_kit(["nbgrader", "verify-release", str(course)]) == 0
     nbgrader("release_assignment", ASSIGNMENT, cwd=course)
+    on_time = [student for student in MODULES if student != LATE]
     with ThreadPoolExecutor(max_workers=2) as pool:
-        students = dict(zip(MODULES, pool.map(lambda s: work_and_submit(root, s), MODULES),
+        students = dict(zip(on_time, pool.map(lambda s: work_and_submit(root, s), on_time),
                             strict=True))
+    nbgrader("db", "assignment", "add", ASSIGNMENT, f"--duedate={due_now()}", cwd=course)
+    students[LATE] = work_and_submit(root, LATE)
     nbgrader("collect", ASSIGNMENT, cwd=course)
     expected = {student: future.result() for student, future in expected.items()}
-    nbgrader("autograde", ASSIGNMENT, cwd=course)
-    nbgrader("generate_feedback", ASSIGNMENT, cwd=course)
+    logs = {"autograde": nbgrader("autograde", ASSIGNMENT, cwd=course),
+            "generate_feedback": nbgrader("generate_feedback", ASSIGNMENT, cwd=course)}
     nbgrader("release_feedback", ASSIGNMENT, cwd=course)
     with ThreadPoolExecutor(max_workers=2) as pool:
         list(pool.map(lambda folder: nbgrader("fetch_feedback", ASSIGNMENT, cwd=folder),
                       students.values()))
-    return Cycle(course, students, expected, exported(course))
+    return Cycle(course, students, expected, exported(course), logs)
 
 
 def reported_scores(course: Path, student: str) -> dict[str, float]:
@@ -204,8 +232,53 @@ def test_exported_scores_are_the_kits_scores(cycle):
     for student, result in cycle.expected.items():
         row = cycle.grades[student]
         assert float(row["max_score"]) == result.max_total == 100
-        assert float(row["score"]) == pytest.approx(result.total, abs=1e-6), differences(
+        assert float(row["raw_score"]) == pytest.approx(result.total, abs=1e-6), differences(
             cycle, student)
+
+
+def test_a_submission_without_the_notebook_is_graded_from_its_module(cycle):
+    assert not (cycle.students[NOTEBOOKLESS] / ASSIGNMENT / cells.NOTEBOOK).exists()
+    submitted = cycle.course / "submitted" / NOTEBOOKLESS / ASSIGNMENT
+    assert supplied_reason(submitted).startswith(f"no {cells.NOTEBOOK} was handed in")
+    assert f"astar-kit: {NOTEBOOKLESS}, {ASSIGNMENT}: no {cells.NOTEBOOK}" in (
+        cycle.logs["autograde"].stderr)
+    assert "No notebooks were matched" not in cycle.logs["autograde"].stderr
+    assert cycle.expected[NOTEBOOKLESS].total == 100
+    assert float(cycle.grades[NOTEBOOKLESS]["score"]) == 100  # not the silent 0
+    released = list((cycle.course.parent / "exchange" / COURSE_ID / "feedback").glob("*.html"))
+    assert len(released) == len(MODULES)  # hers too: release_feedback handed it out
+
+
+def test_every_student_who_submitted_has_a_full_grade(cycle):
+    from autograder.nbgrader.gradebook import gradebook_entries
+
+    entries = gradebook_entries(cycle.course, ASSIGNMENT, MODULES)
+    assert sorted(s for s, entry in entries.items() if entry.scored) == sorted(MODULES)
+
+
+def test_a_late_submission_is_flagged_and_penalised(cycle):
+    late = cycle.grades[LATE]
+    assert late["late"] == "yes" and 0 < float(late["seconds_late"]) < 900
+    raw, penalty = float(late["raw_score"]), float(late["late_submission_penalty"])
+    days = math.ceil(float(late["seconds_late"]) / 86400)
+    assert 0 < raw and penalty == pytest.approx(raw * PERCENT_PER_DAY * days / 100, abs=1e-6)
+    assert float(late["score"]) == pytest.approx(raw - penalty, abs=1e-6)
+    assert f"SubmittedAssignment<{ASSIGNMENT} for {LATE}> is" in cycle.logs["autograde"].stderr
+    for student in set(MODULES) - {LATE}:
+        row = cycle.grades[student]
+        assert (row["late"], row["seconds_late"], float(row["late_submission_penalty"])) == (
+            "", "", 0), student
+
+
+def test_a_normal_run_shows_only_the_warnings_worth_reading(cycle):
+    log = cycle.logs["autograde"].stderr
+    assert "SAWarning" not in log
+    # Released cells lack their hidden tests by design: no warning for them,
+    # but dave's edited cell is still reported.
+    checksums = re.findall(r"Attribute 'checksum' for cell (\w+) has changed", log)
+    assert checksums == ["astar_is_free"]
+    assert "Missing grade cell astar_distance" in log  # the cell dave deleted
+    assert "not recognized" not in cycle.logs["generate_feedback"].stderr
 
 
 def test_every_cell_scores_the_kits_subtotal(cycle):
@@ -249,20 +322,36 @@ def fetched_feedback(folder: Path) -> list[Path]:
     return sorted((folder / ASSIGNMENT / "feedback").glob(f"*/{cells.NOTEBOOK[:-6]}.html"))
 
 
+def feedback_page(cycle, student: str) -> Path:
+    """The student's feedback page: the one they fetched, or (nora) the instructor's copy.
+
+    nbgrader's fetch_feedback looks for feedback of each notebook the student
+    submitted, so nora, who submitted none, fetches nothing (docs/nbgrader.md).
+    """
+    if student == NOTEBOOKLESS:
+        return cycle.course / "feedback" / student / ASSIGNMENT / f"{cells.NOTEBOOK[:-6]}.html"
+    return fetched_feedback(cycle.students[student])[0]
+
+
 def test_each_student_fetched_exactly_their_own_feedback(cycle):
     for student, folder in cycle.students.items():
         pages = fetched_feedback(folder)
-        assert len(pages) == 1, (student, pages)
-        score = float(cycle.grades[student]["score"])
-        assert f"Score: {score:.1f} / 100.0" in feedback_text(pages[0].read_text()), student
+        assert len(pages) == (0 if student == NOTEBOOKLESS else 1), (student, pages)
+        text = feedback_text(feedback_page(cycle, student).read_text())
+        shown = re.search(r"\(Score: ([\d.]+) / 100\.0\)", text)  # rounded to 2 places
+        assert shown, student
+        # nbgrader's score after any late penalty (carol's), as exported
+        assert float(shown[1]) == pytest.approx(float(cycle.grades[student]["score"]),
+                                                abs=0.005), student
+    assert "Late submission penalty" in feedback_text(feedback_page(cycle, LATE).read_text())
 
 
 def test_feedback_shows_the_report_and_nothing_of_the_hidden_tests(cycle):
     hidden = [line for line in leaks.hidden_secrets(cycle.course / "source" / ASSIGNMENT)
               if len(line) >= 16]
     assert hidden
-    for student, folder in cycle.students.items():
-        text = feedback_text(fetched_feedback(folder)[0].read_text())
+    for student in cycle.students:
+        text = feedback_text(feedback_page(cycle, student).read_text())
         assert "HIDDEN TESTS" not in text and "run_cell" not in text
         assert [line for line in hidden if line in text] == []
         assert JUDGE_SOURCE_LINE not in text  # what dave's cell printed was dropped
@@ -275,43 +364,70 @@ def test_feedback_shows_the_report_and_nothing_of_the_hidden_tests(cycle):
 
 # -- an LMS bulk download, zip_collect, and the kit's parallel autograde ------------------
 
-LMS_FILES = {  # name in the LMS zip -> (student, text); Canvas-style renamed files
-    "erin_12345_67890_P1_astar.py": ("erin", REFERENCE),
+DUE = "2030-01-01 17:00:00 UTC"
+LMS_FILES = {  # name in the LMS zip -> (student, text)
+    "erin_12345_67890_P1_astar.py": ("erin", REFERENCE),                     # Canvas
     "erin_12345_67890_sim_astar.ipynb": ("erin", None),
-    "frank_late_23456_78901_P1_astar-1.py": ("frank", MANHATTAN),  # a re-upload, late
+    "frank_LATE_23456_78901_P1_astar-1.py": ("frank", MANHATTAN),  # late, re-upload, capitals
     "frank_late_23456_78901_sim_astar.ipynb": ("frank", None),
-    # No notebook at all: nbgrader's autograde fails on such a submission
-    # ("No notebooks were matched"); the kit's grades the module.
+    # No notebook at all: the course config supplies the released one, and
+    # the kit's autograde grades the module either way.
     "gus_34567_89012_P1_astar.py": ("gus", SQUARED),
+    # Blackboard: the time in the name, 5 min after the due date.
+    "HW2_hana_attempt_2030-01-01-17-05-00_P1_astar.py": ("hana", REFERENCE),
 }
 
 
-def test_zip_collect_then_the_kits_autograde_feed_nbgrader_export(tmp_path):
+def test_zip_collect_then_the_kits_autograde_feed_nbgrader_export(tmp_path, capsys):
+    from nbgrader.api import Gradebook
+
     course = generated_course(tmp_path / "course")
+    with open(course / CONFIG, "a") as handle:
+        handle.write(PENALTY)
+    with Gradebook(f"sqlite:///{course / 'gradebook.db'}", "aa274") as gradebook:
+        gradebook.update_or_create_assignment(ASSIGNMENT, duedate=DUE)
     notebook = (course / "release" / ASSIGNMENT / cells.NOTEBOOK).read_text()
     archive = course / "downloaded" / ASSIGNMENT / "archive"
     archive.mkdir(parents=True)
     with zipfile.ZipFile(archive / "submissions.zip", "w") as bundle:
         for name, (_, text) in LMS_FILES.items():
             bundle.writestr(name, text if text is not None else notebook)
-    nbgrader("zip_collect", ASSIGNMENT, cwd=course)
+    collected = nbgrader("zip_collect", ASSIGNMENT, cwd=course)
+    assert "skipped" not in collected.stderr  # nbgrader's own regexp skipped _LATE_ names
+    assert "frank_LATE_23456_78901_P1_astar-1.py: the LMS marked the file late" in (
+        collected.stderr)
 
     submitted = course / "submitted"
+    assert sorted(p.name for p in submitted.iterdir()) == ["erin", "frank", "gus", "hana"]
     for name, (student, text) in LMS_FILES.items():
         landed = submitted / student / ASSIGNMENT / (
             "P1_astar.py" if name.endswith(".py") else cells.NOTEBOOK)
         assert landed.read_text() == (text if text is not None else notebook), name
+    assert (submitted / "hana" / ASSIGNMENT / "timestamp.txt").read_text() == (
+        "2030-01-01 17:05:00")
 
     assert astar_kit(["nbgrader", "autograde", str(course), "--jobs", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "late: hana by 5 min: handed in 2030-01-01 17:05:00 UTC" in out
+    assert "late penalty 10 points" in out
     kit = course / "astar-kit" / ASSIGNMENT
     records = {s: json.loads((kit / s / "grading.json").read_text())
-               for s in ("erin", "frank", "gus")}
-    assert records["erin"]["total"] == 100
+               for s in ("erin", "frank", "gus", "hana")}
+    assert records["erin"]["total"] == records["hana"]["total"] == 100
     assert 0 < records["frank"]["total"] < 100 and 0 < records["gus"]["total"] < 100
+    assert records["gus"]["note"] == supplied_reason(submitted / "gus" / ASSIGNMENT)
+    rows = {r["student"]: r for r in csv.DictReader(open(kit / "grades.csv"))}
+    assert {s: (r["late"], r["seconds_late"]) for s, r in rows.items()} == {
+        "erin": ("", ""), "frank": ("", ""), "gus": ("", ""), "hana": ("yes", "300")}
+    summary = (kit / "summary.md").read_text()
+    assert "| hana | 5 min |" in summary and "| gus | ok | graded (no sim_astar.ipynb" in summary
 
     grades = exported(course)
-    assert {s: float(row["score"]) for s, row in grades.items()} == pytest.approx(
+    assert {s: float(row["raw_score"]) for s, row in grades.items()} == pytest.approx(
         {s: r["total"] for s, r in records.items()}, abs=1e-6)
+    assert (grades["hana"]["late"], grades["hana"]["seconds_late"]) == ("yes", "300")
+    assert float(grades["hana"]["late_submission_penalty"]) == pytest.approx(10.0)
+    assert float(grades["hana"]["score"]) == pytest.approx(90.0)
 
     # formgrader lists them, graded, and generate_feedback works from the kit's reports.
     from nbgrader.apps.api import NbGraderAPI
