@@ -7,7 +7,9 @@ the real ``nbgrader generate_assignment`` once per module.
 
 from __future__ import annotations
 
+import csv
 import json
+import logging
 import os
 import re
 import shutil
@@ -17,6 +19,7 @@ from pathlib import Path
 
 import nbformat
 import pytest
+from test_discover import LMS_NAMES
 
 from autograder.cli import main as astar_kit
 from autograder.judge.rubric import GROUPS, all_tests
@@ -233,6 +236,22 @@ def test_feedback_never_fails_on_a_hidden_region_in_a_student_cell():
     assert run_feedback_filters(notebook).cells[0].source == ""
 
 
+def test_the_feedback_filters_take_the_html_exporters_shared_setting_quietly(caplog):
+    from nbgrader.preprocessors import ClearHiddenTests
+    from traitlets.config import Config
+
+    # What nbconvert's HTML exporter configures for every class it runs.
+    config = Config({"NbConvertBase": {"display_data_priority": ["text/plain"]}})
+    with caplog.at_level(logging.WARNING):
+        ClearHiddenTests(config=config)
+    assert "`display_data_priority` not recognized" in caplog.text  # nbgrader's own warns
+    caplog.clear()
+    with caplog.at_level(logging.WARNING):
+        HideHiddenTests(config=config)
+        ClearStudentOutputs(config=config)
+    assert "not recognized" not in caplog.text
+
+
 # -- init ----------------------------------------------------------------------------
 
 def test_init_writes_the_course_from_the_release_never_the_solution(tmp_path):
@@ -282,6 +301,21 @@ def test_init_config_holds_every_setting_the_traps_need(tmp_path):
     assert names == ["GetGrades", "HideHiddenTests", "ClearStudentOutputs",
                      "CSSHTMLHeaderPreprocessor"]
     assert config.FileNameCollectorPlugin.valid_ext == [".ipynb", ".py"]
+    assert config.ZipCollectApp.collector_plugin == (
+        "autograder.nbgrader.collector.LmsCollectorPlugin")
+    assert config.AssignLatePenalties.plugin_class == "autograder.nbgrader.late.LatePenalty"
+    assert config.ExportApp.plugin_class == "autograder.nbgrader.export.LateCsvExportPlugin"
+
+
+def test_init_config_keeps_nbgraders_sanitizing_steps_but_a_quieter_overwrite_cells(tmp_path):
+    from nbgrader.converters import Autograde
+    from nbgrader.preprocessors import OverwriteCells
+
+    from autograder.nbgrader.preprocessors import QuietOverwriteCells
+
+    configured = load_config(init_course(tmp_path / "course")).Autograde.sanitize_preprocessors
+    defaults = Autograde().sanitize_preprocessors  # nbgrader's own list
+    assert configured == [QuietOverwriteCells if p is OverwriteCells else p for p in defaults]
 
 
 def test_init_config_leaves_the_owner_check_on_by_default(tmp_path):
@@ -297,16 +331,42 @@ def test_a_second_assignment_is_excluded_from_overwriting_too(tmp_path):
         ASSIGNMENT: ["P1_astar.py"], "hw2b": ["P1_astar.py"]}
 
 
+def collector(course: Path):
+    from autograder.nbgrader.collector import LmsCollectorPlugin
+
+    return LmsCollectorPlugin(config=load_config(course))
+
+
+EXTRACTED = "/srv/course/downloaded/hw2/extracted/submissions"  # nbgrader passes absolute paths
+
+
+@pytest.mark.parametrize("name", LMS_NAMES)
+def test_zip_collect_reads_each_lms_name_as_astar_kit_grade_does(tmp_path, name):
+    student, _, time = LMS_NAMES[name]  # the table test_discover checks astar-kit grade on
+    info = collector(init_course(tmp_path / "c")).collect(f"{EXTRACTED}/{name}")
+    assert info["student_id"] == student
+    assert info["file_id"] == "P1_astar.py"  # a re-upload lands under the graded name
+    assert info.get("timestamp") == time  # nbgrader writes timestamp.txt from it
+
+
 @pytest.mark.parametrize(("name", "student", "file_id"), [
-    ("jdoe_12345_67890_P1_astar.py", "jdoe", "P1_astar"),
-    ("jdoe_late_12345_67890_sim_astar.ipynb", "jdoe", "sim_astar"),
-    ("rroe_23456_78901_P1_astar-1.py", "rroe", "P1_astar"),  # an LMS re-upload
+    ("jdoe_late_12345_67890_sim_astar.ipynb", "jdoe", "sim_astar.ipynb"),
+    ("rroe_23456_78901_sim_astar-2.ipynb", "rroe", "sim_astar.ipynb"),  # an LMS re-upload
+    ("rroe_23456_78901_P1_astar (3).py", "rroe", "P1_astar.py"),
 ])
-def test_zip_collect_regexp_matches_absolute_lms_paths(tmp_path, name, student, file_id):
-    pattern = load_config(init_course(tmp_path / "c")).FileNameCollectorPlugin.named_regexp
-    match = re.match(pattern, f"/srv/course/downloaded/hw2/extracted/submissions/{name}")
-    assert match and match["student_id"] == student and match["file_id"] == file_id
-    assert re.match(pattern, name) is None  # a relative name is never what nbgrader passes
+def test_zip_collect_drops_re_upload_suffixes(tmp_path, name, student, file_id):
+    info = collector(init_course(tmp_path / "c")).collect(f"{EXTRACTED}/{name}")
+    assert (info["student_id"], info["file_id"]) == (student, file_id)
+
+
+def test_zip_collect_skips_what_is_no_submission(tmp_path, caplog):
+    plugin = collector(init_course(tmp_path / "c"))
+    assert plugin.collect(f"{EXTRACTED}/jdoe_12345_67890_notes.txt") is None  # not .py/.ipynb
+    with caplog.at_level(logging.WARNING):
+        assert plugin.collect(f"{EXTRACTED}/P1_astar.py") is None
+    assert "matches none of the LMS file-name patterns" in caplog.text
+    plugin.patterns = [r"hw2-(?P<student>[a-z]+)-"]  # the instructor's own, as --lms-pattern
+    assert plugin.collect(f"{EXTRACTED}/hw2-ada-P1_astar.py")["student_id"] == "ada"
 
 
 def test_init_refuses_to_replace_work_without_force(tmp_path, capsys):
@@ -411,6 +471,32 @@ def test_verify_release_refuses_to_run_without_a_release_or_a_reference(tmp_path
     assert "--solution" in capsys.readouterr().err
 
 
+# -- autograde's sanitizing step ---------------------------------------------------------
+
+def test_overwrite_cells_warns_only_about_the_graded_cells_a_student_changed(course_copy,
+                                                                             caplog):
+    from autograder.nbgrader.preprocessors import QuietOverwriteCells
+
+    def sanitize(notebook):
+        resources = {"nbgrader": {"notebook": "sim_astar", "assignment": ASSIGNMENT,
+                                  "student": "kim",
+                                  "db_url": f"sqlite:///{course_copy / 'gradebook.db'}"}}
+        caplog.clear()
+        with caplog.at_level(logging.WARNING):
+            return QuietOverwriteCells().preprocess(notebook, resources)[0]
+
+    released = course_copy / "release" / ASSIGNMENT / cells.NOTEBOOK
+    restored = sanitize(nbformat.read(released, as_version=4))
+    assert "checksum" not in caplog.text
+    assert sum("run_cell" in c.source for c in restored.cells) == len(cells.grade_cells())
+    edited = nbformat.read(released, as_version=4)
+    next(c for c in edited.cells if c.get("id") == "astar_is_free").source = "15.0"
+    restored = sanitize(edited)
+    assert "Attribute 'checksum' for cell astar_is_free has changed" in caplog.text
+    assert caplog.text.count("has changed") == 1
+    assert "run_cell" in next(c for c in restored.cells if c.get("id") == "astar_is_free").source
+
+
 # -- the gradebook -------------------------------------------------------------------------
 
 def record(student: str, fraction: float) -> dict:
@@ -466,3 +552,125 @@ def test_kit_autograde_stops_before_grading_when_the_gradebook_cannot_take_score
     assert not (course / "astar-kit").exists()
     assert astar_kit(["nbgrader", "autograde", str(tmp_path)]) == 2  # not a course
     assert "nbgrader_config.py" in capsys.readouterr().err
+
+
+def test_kit_autograde_exits_1_when_a_student_ends_without_a_grade(tmp_path, capsys,
+                                                                   monkeypatch):
+    from autograder.nbgrader import autograde
+
+    course = init_course(tmp_path / "course")
+    (course / "submitted" / "kim" / ASSIGNMENT).mkdir(parents=True)
+    # What the command sees when the gradebook lacks kim's grade after the run.
+    monkeypatch.setattr(autograde, "autograde", lambda *args: autograde.Autograded(
+        [], [], tmp_path, {}, ["kim"]))
+    assert astar_kit(["nbgrader", "autograde", str(course)]) == 1
+    assert "1 students have no grade in the gradebook: kim" in capsys.readouterr().err
+
+
+# -- a submission without the notebook -----------------------------------------------------
+
+def submit_files(course: Path, student: str, files: dict[str, bytes]) -> Path:
+    folder = course / "submitted" / student / ASSIGNMENT
+    folder.mkdir(parents=True)
+    for name, data in files.items():
+        (folder / name).write_bytes(data)
+    return folder
+
+
+def test_the_config_gives_a_submission_without_the_notebook_the_released_one(course_copy,
+                                                                              capsys):
+    from autograder.nbgrader.autograde import find_submissions
+    from autograder.nbgrader.drivers import supplied_reason
+    from autograder.nbgrader.gradebook import course_directory
+
+    released = (course_copy / "release" / ASSIGNMENT / cells.NOTEBOOK).read_bytes()
+    gus = submit_files(course_copy, "gus", {"P1_astar.py": SOLUTION.read_bytes()})
+    hal = submit_files(course_copy, "hal", {"notes.txt": b"I ran out of time"})
+    ann = submit_files(course_copy, "ann", {"P1_astar.py": b"", cells.NOTEBOOK: released})
+    load_config(course_copy)  # what every nbgrader command does first
+    err = capsys.readouterr().err
+    assert f"gus, hw2: no {cells.NOTEBOOK} was handed in" in err and "hal, hw2:" in err
+    assert "ann" not in err
+    assert supplied_reason(gus).endswith("so that P1_astar.py is graded")
+    assert supplied_reason(hal).startswith("neither")
+    assert supplied_reason(ann) is None and (ann / cells.NOTEBOOK).read_bytes() == released
+    supplied = nbformat.read(gus / cells.NOTEBOOK, as_version=4)
+    assert [c.source for c in supplied.cells] == [
+        c.source for c in nbformat.read(course_copy / "release" / ASSIGNMENT / cells.NOTEBOOK,
+                                        as_version=4).cells]
+    load_config(course_copy)
+    assert capsys.readouterr().err == ""  # once only
+    notes = {s.student: s.note for s in find_submissions(course_directory(course_copy),
+                                                         ASSIGNMENT)}
+    assert notes == {"ann": None, "gus": supplied_reason(gus), "hal": None}
+
+
+# -- late submissions ----------------------------------------------------------------------
+
+def late_penalty(percent: dict, seconds: float, assignment: str = ASSIGNMENT,
+                 score: float = 50.0):
+    """The penalty the course's late plugin gives, set up as nbgrader's autograde sets it up."""
+    from nbgrader.preprocessors import AssignLatePenalties
+    from traitlets.config import Config
+
+    from autograder.nbgrader.late import LatePenalty
+
+    config = Config({"AssignLatePenalties": {"plugin_class": LatePenalty},
+                     "LatePenalty": {"percent_per_day": percent}})
+    assigner = AssignLatePenalties(config=config)
+    assigner.assignment_id = assignment
+    assigner.init_plugin()
+    return assigner.plugin_inst.late_submission_penalty("kim", score, seconds)
+
+
+def test_the_late_plugin_takes_a_share_per_started_day_of_its_assignment():
+    assert late_penalty({ASSIGNMENT: 10}, 30) == pytest.approx(5.0)
+    assert late_penalty({ASSIGNMENT: 10}, 25 * 3600) == pytest.approx(10.0)
+    assert late_penalty({ASSIGNMENT: 60}, 3 * 86400) == pytest.approx(50.0)  # all, no more
+    assert late_penalty({"hw9": 10}, 30) is None  # not listed: nbgrader's "none"
+
+
+def late_course(course: Path) -> Path:
+    """The course due 2030-01-01 17:00 UTC at 10 % a day; kim hands in 30 s late, lee on time."""
+    from nbgrader.api import Gradebook
+
+    with open(course / CONFIG, "a") as handle:
+        handle.write(f"c.LatePenalty.percent_per_day = {{{ASSIGNMENT!r}: 10}}\n")
+    with Gradebook(f"sqlite:///{course / 'gradebook.db'}", "aa274") as gradebook:
+        gradebook.update_or_create_assignment(ASSIGNMENT, duedate="2030-01-01 17:00:00 UTC")
+    for student, stamp in (("kim", "2030-01-01 17:00:30.000000 UTC"),
+                           ("lee", "2030-01-01 16:59:00.000000 UTC")):
+        submit_files(course, student, {"timestamp.txt": stamp.encode()})
+    return course
+
+
+def test_the_kits_autograde_gives_the_late_penalty_nbgraders_would(course_copy):
+    from autograder.nbgrader.autograde import read_lateness
+    from autograder.nbgrader.gradebook import course_directory, gradebook_entries
+
+    course = late_course(course_copy)
+    late = read_lateness(course_directory(course), ASSIGNMENT)
+    assert list(late) == ["kim"] and late["kim"].seconds == 30
+    write_scores(course, ASSIGNMENT, [record("kim", 0.5), record("lee", 1)])
+    entries = gradebook_entries(course, ASSIGNMENT, ["kim", "lee", "nobody"])
+    assert set(entries) == {"kim", "lee"}
+    assert (entries["kim"].score, entries["kim"].penalty) == (50, pytest.approx(5.0))
+    assert entries["kim"].seconds_late == 30 and entries["kim"].scored
+    assert (entries["lee"].penalty, entries["lee"].seconds_late) == (0, 0)
+
+
+def test_export_says_who_is_late_and_by_how_much(course_copy, tmp_path):
+    from nbgrader.api import Gradebook
+
+    from autograder.nbgrader.export import LateCsvExportPlugin
+
+    course = late_course(course_copy)
+    write_scores(course, ASSIGNMENT, [record("kim", 1), record("lee", 1)])
+    with Gradebook(f"sqlite:///{course / 'gradebook.db'}", "aa274") as gradebook:
+        gradebook.update_or_create_student("max")  # in the class, never handed in
+        LateCsvExportPlugin(to=str(tmp_path / "grades.csv")).export(gradebook)
+    rows = {r["student_id"]: r for r in csv.DictReader(open(tmp_path / "grades.csv"))}
+    assert list(next(iter(rows.values())))[-4:] == ["score", "max_score", "late", "seconds_late"]
+    assert (rows["kim"]["late"], rows["kim"]["seconds_late"]) == ("yes", "30")
+    assert float(rows["kim"]["late_submission_penalty"]) == pytest.approx(10.0)
+    assert (rows["lee"]["late"], rows["max"]["late"]) == ("", "")

@@ -20,6 +20,7 @@ from autograder.sandbox.layers import missing_layers
 from autograder.sandbox.limits import Limits
 from autograder.sandbox.runner import run_request
 
+from .late import as_record
 from .submission import MAX_SOURCE_BYTES, Submission
 
 
@@ -94,6 +95,7 @@ def record_of(submission: Submission, source: bytes | None, result: SubmissionRe
         "origin": submission.origin,
         "note": submission.note,
         "duplicate_of": submission.duplicate_of,
+        "late": as_record(submission.late),
         "source_sha256": digest(source),
         "rubric": rubric_version(),
         "status": status,

@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from datetime import datetime
 from pathlib import Path
 
 from autograder.assignment import FILENAME
+
+from .late import Lateness
 
 # The largest file graded (and, in discovery, read to look for a class AStar):
 # a homework solution is a few kilobytes; anything near this is not one.
@@ -39,6 +42,15 @@ class Submission:
         Something the instructor should know (another file was also found...).
     duplicate_of : str or None
         The id this submission clashed with (its row says ``duplicate``).
+    submitted_at : datetime or None
+        When it was handed in (naive UTC), if the input says.
+    time_source : str or None
+        What said so (``timestamp.txt``, a Blackboard file name).
+    late_mark : str or None
+        Why an LMS file name marks it late, when one does (Canvas's ``_late_``).
+    late : Lateness or None
+        The verdict of :func:`autograder.grade.late.judge`: None when on
+        time or when nothing says.
     """
 
     student: str
@@ -47,6 +59,10 @@ class Submission:
     problem: str | None = None
     note: str | None = None
     duplicate_of: str | None = None
+    submitted_at: datetime | None = None
+    time_source: str | None = None
+    late_mark: str | None = None
+    late: Lateness | None = None
 
 
 def safe_id(name: str) -> str:
