@@ -22,9 +22,6 @@ from autograder.judge.rubric import GROUPS, Test, all_tests
 
 from . import summary
 
-# The batch grader's cap (a test keeps them equal), so that a cell and
-# `astar-kit grade` agree on a huge file.
-
 
 def tests_of(group: str) -> tuple[Test, ...]:
     """Return the rubric tests of ``group``, in rubric order."""
