@@ -80,6 +80,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="the due date, e.g. '2030-01-01 17:00:00 UTC' or "
                              "2030-01-01T09:00:00-08:00 (no zone: UTC, as nbgrader reads "
                              "it): a submission handed in later is flagged late")
+    parser.add_argument("--rubric", type=Path, metavar="FILE",
+                        help="grade with an edited rubric: points, visibility, tests turned off "
+                             "(astar-kit rubric --init FILE writes the kit's)")
     parser.add_argument("--list", action="store_true",
                         help="only list the students found and where, then stop")
 
@@ -90,6 +93,13 @@ def run(args: argparse.Namespace) -> int:
 
     if args.jobs < 1:
         return _fail("--jobs must be at least 1")
+    if args.rubric is not None:
+        from autograder.judge.rubric_file import RubricError, use_rubric
+
+        try:
+            use_rubric(args.rubric)  # before anything is graded; the workers inherit it
+        except RubricError as error:
+            return _fail(str(error))
     try:
         due = parse_time(args.due) if args.due else None
     except ValueError as error:

@@ -15,7 +15,8 @@ import time
 from autograder import __version__
 from autograder.judge.engine import Runner, SubmissionResult, TestResult, grade_source
 from autograder.judge.placement import seed_for
-from autograder.judge.rubric import GROUPS, all_tests
+from autograder.judge.rubric import GROUPS
+from autograder.judge.rubric_file import tests_in_force
 from autograder.sandbox.layers import missing_layers
 from autograder.sandbox.limits import Limits
 from autograder.sandbox.runner import run_request
@@ -26,7 +27,7 @@ from .submission import MAX_SOURCE_BYTES, Submission
 
 def rubric_version() -> str:
     """A fingerprint of the rubric: names and points of every test."""
-    text = "|".join(f"{t.name}:{t.points}" for t in all_tests()) + __version__
+    text = "|".join(f"{t.name}:{t.points}:{t.hidden}" for t in tests_in_force()) + __version__
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
@@ -80,7 +81,7 @@ def grade_one(submission: Submission, limits: Limits, runner: Runner = run_reque
 def empty_result(student: str, status: str, problem: str) -> SubmissionResult:
     """A result with every test at 0, for a student with nothing to grade."""
     tests = [TestResult(t.name, t.stub, 0.0, t.points, f"Not graded: {problem}.", t.hidden)
-             for t in all_tests()]
+             for t in tests_in_force()]
     return SubmissionResult(student, status, problem, tests)
 
 

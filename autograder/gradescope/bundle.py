@@ -26,7 +26,7 @@ SCRIPTS = ("setup.sh", "run_autograder")
 
 
 def build_bundle(out: Path, wheelhouse: Path | None = None,
-                 secret: bytes | None = None) -> list[str]:
+                 secret: bytes | None = None, rubric: bytes | None = None) -> list[str]:
     """Write the autograder zip to ``out``; return the names it holds.
 
     Parameters
@@ -40,6 +40,9 @@ def build_bundle(out: Path, wheelhouse: Path | None = None,
         The course secret (``judge/placement.py``): with it, every submission
         is graded on hidden worlds of its own, as ``astar-kit grade`` does.
         The bundle stays private to the course staff, and no result shows it.
+    rubric : bytes, optional
+        An instructor's rubric file (``judge/rubric_file.py``), already
+        checked, shipped as ``rubric.toml`` and put in force when grading.
     """
     with tempfile.TemporaryDirectory() as scratch:
         wheel = build_wheel(Path(scratch))
@@ -47,6 +50,8 @@ def build_bundle(out: Path, wheelhouse: Path | None = None,
         members.append((wheel.name, wheel.read_bytes(), 0o644))
         if secret is not None:
             members.append(("course-secret", secret + b"\n", 0o600))
+        if rubric is not None:
+            members.append(("rubric.toml", rubric, 0o644))
         for dependency in sorted(wheelhouse.glob("*.whl")) if wheelhouse else ():
             members.append((f"wheels/{dependency.name}", dependency.read_bytes(), 0o644))
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -20,6 +20,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "worlds of its own (default: the one astar-kit grade uses)")
     parser.add_argument("--fixed-worlds", action="store_true",
                         help="ship no secret: grade every submission on the rubric's worlds")
+    parser.add_argument("--rubric", type=Path, metavar="FILE",
+                        help="ship an edited rubric (astar-kit rubric --init FILE writes one)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -31,8 +33,18 @@ def run(args: argparse.Namespace) -> int:
         print(f"astar-kit gradescope-bundle: {args.wheelhouse}: no such folder",
               file=sys.stderr)
         return 2
+    rubric = None
+    if args.rubric is not None:
+        from autograder.judge.rubric_file import RubricError, use_rubric
+
+        try:
+            use_rubric(args.rubric)  # checked here, not first on Gradescope
+        except RubricError as error:
+            print(f"astar-kit gradescope-bundle: {error}", file=sys.stderr)
+            return 2
+        rubric = args.rubric.read_bytes()
     secret = None if args.fixed_worlds else course_secret(args.secret)
-    names = build_bundle(args.out, args.wheelhouse, secret)
+    names = build_bundle(args.out, args.wheelhouse, secret, rubric)
     print(f"wrote {args.out}: {', '.join(n for n in names if not n.startswith('wheels/'))}"
           + (" (keep it private: it holds the course secret)" if secret else "")
           + (f" and {sum(n.startswith('wheels/') for n in names)} dependency wheels"

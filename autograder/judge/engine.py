@@ -23,7 +23,8 @@ from .checks.common import raised_text
 from .gates import CALL_GROUPS, constant_answer
 from .misconceptions import STUB_OF, describe
 from .misconceptions import name as name_misconception
-from .rubric import GROUPS, Test, all_tests, cases_of
+from .rubric import GROUPS, Test, cases_of
+from .rubric_file import tests_in_force
 from .snippets import rerun_snippet
 from .verdict import Verdict, failed
 
@@ -98,7 +99,7 @@ def grade_source(student: str, source: bytes, limits: Limits | None = None,
     the rubric defines them.
     """
     limits = limits or Limits()
-    tests = tests or all_tests(seed)
+    tests = tests or tests_in_force(seed)
     outcomes: dict[str, RunOutcome] = {}
     for group in GROUPS:
         cases = cases_of(tests, group)

@@ -1,6 +1,7 @@
 """``docs/rubric.md`` from the rubric itself, with real failure messages.
 
-The table (name, points, what it checks) is rendered from ``all_tests()``,
+The table (name, points, what it checks) is rendered from the rubric in force
+(``rubric_file.tests_in_force``: the kit's, or an instructor's rubric file),
 so it cannot drift from what is graded. The example failure messages come
 from graded submissions (a folder written by ``astar-kit grade``): the text
 a student really sees when that test fails.
@@ -11,7 +12,8 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from .rubric import GROUPS, all_tests
+from .rubric import GROUPS
+from .rubric_file import tests_in_force
 
 MAX_EXAMPLE = 700
 
@@ -76,7 +78,7 @@ def table() -> str:
     """The rubric as a markdown table, grouped by stub."""
     lines = []
     for group in GROUPS:
-        tests = [t for t in all_tests() if t.stub == group]
+        tests = [t for t in tests_in_force() if t.stub == group]
         lines += [f"### {group} ({sum(t.points for t in tests):g} points)", "",
                   "| test | points | hidden | what it checks |", "|---|---|---|---|"]
         lines += [f"| `{t.name}` | {t.points:g} | {'yes' if t.hidden else 'no'} | {t.summary} |"
@@ -116,10 +118,10 @@ def _code(test: str) -> str:
 def render(records: list[dict]) -> str:
     """The whole page, with examples and costs taken from ``records``."""
     examples = example_messages(records)
-    total = sum(t.points for t in all_tests())
+    total = sum(t.points for t in tests_in_force())
     parts = [
         "# Grading rubric", "",
-        f"{len(all_tests())} tests, {total:g} points. Each stub is graded on its own with the "
+        f"{len(tests_in_force())} tests, {total:g} points. Each stub is graded on its own with the "
         "kit's versions of the other stubs (so one broken stub costs only its own points); "
         "`integration` runs the student's four stubs together. Hidden tests show only "
         "pass/fail until grades are published when the feedback visibility is "
@@ -134,7 +136,7 @@ def render(records: list[dict]) -> str:
         "fresh one by the kit's tests.", "", bug_costs(records), "## The message on failure",
         "",
         "One real message per test, from a sample submission with the bug it targets.", ""]
-    for test in all_tests():
+    for test in tests_in_force():
         if test.name in examples:
             student, output = examples[test.name]
             text = output if len(output) <= MAX_EXAMPLE else output[:MAX_EXAMPLE] + " ..."
