@@ -161,12 +161,20 @@ class Worlds:
 
     def __getitem__(self, world: RectWorld) -> RectWorld:
         """Where ``world`` (a constant of this module) lies for this submission."""
-        return _moved(world, self.shift.get(world.name, (0, 0)))
+        return _moved(_registered(world), self.shift.get(world.name, (0, 0)))
 
     def move(self, world: RectWorld, point) -> tuple[float, float]:
         """A point given in ``world``'s own frame, in this submission's frame."""
-        dx, dy = self.shift.get(world.name, (0, 0))
+        dx, dy = self.shift.get(_registered(world).name, (0, 0))
         return (point[0] + dx, point[1] + dy)
+
+
+def _registered(world: RectWorld) -> RectWorld:
+    """``world``, which must be in HIDDEN: an unlisted world would be neither placed
+    per submission nor pictured in feedback, so using one is an error at once."""
+    if by_name(world.name) != world:
+        raise KeyError(f"the world {world.name!r} is not listed in judge/worlds.py HIDDEN")
+    return world
 
 
 @lru_cache(maxsize=256)
