@@ -674,3 +674,20 @@ def test_export_says_who_is_late_and_by_how_much(course_copy, tmp_path):
     assert (rows["kim"]["late"], rows["kim"]["seconds_late"]) == ("yes", "30")
     assert float(rows["kim"]["late_submission_penalty"]) == pytest.approx(10.0)
     assert (rows["lee"]["late"], rows["max"]["late"]) == ("", "")
+
+
+def test_nbgrader_autograde_finds_files_as_astar_kit_grade_does(course_copy):
+    # One discovery rule on every path: a renamed upload or a file in a
+    # subfolder is graded under nbgrader as astar-kit grade would grade it.
+    from autograder.grade.layouts import student_folder
+    from autograder.nbgrader.autograde import find_submissions
+    from autograder.nbgrader.gradebook import course_directory
+
+    source = SOLUTION.read_bytes()
+    folders = {"ivy": submit_files(course_copy, "ivy", {"P1_astar-1.py": source}),
+               "jo": submit_files(course_copy, "jo", {"astar_final.py": source})}
+    found = {s.student: s for s in find_submissions(course_directory(course_copy),
+                                                    ASSIGNMENT)}
+    for student, folder in folders.items():
+        assert found[student].path == student_folder(folder, student).path is not None
+    assert found["jo"].path.name == "astar_final.py"

@@ -26,13 +26,13 @@ then hands the scores to nbgrader, in steps:
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import nbformat
 
 from . import summary
-from .cells import NOTEBOOK, SUBMISSION, cell_of
+from .cells import NOTEBOOK, cell_of
 from .drivers import supplied_reason
 from .gradebook import (
     GradebookEntry,
@@ -92,19 +92,18 @@ def find_submissions(coursedir, assignment: str, late: dict | None = None) -> li
 
     ``late`` maps a student to their lateness (:func:`.late.lateness`).
     """
-    from autograder.grade.discover import Submission
+    from autograder.grade.layouts import student_folder
 
     late = late or {}
     found = []
     for student, folder in submission_folders(coursedir, assignment).items():
-        module = folder / SUBMISSION
-        if module.is_file():
-            found.append(Submission(student, module, str(module),
-                                    note=supplied_reason(folder), late=late.get(student)))
-        else:
-            found.append(Submission(student, None, str(folder),
-                                    problem=f"no {SUBMISSION} in the submission",
-                                    late=late.get(student)))
+        # The same rule as astar-kit grade and Gradescope: the shallowest
+        # P1_astar.py (or a renamed file that defines class AStar).
+        submission = student_folder(folder, student)
+        supplied = supplied_reason(folder) if submission.path is not None else None
+        notes = [n for n in (submission.note, supplied) if n]
+        found.append(replace(submission, note="; ".join(notes) or None,
+                             late=late.get(student)))
     return found
 
 
