@@ -50,9 +50,20 @@ def pytest_make_collect_report(collector):
     """Import the test file (and so P1_astar.py) under the same watchdog.
 
     Code at the top level of P1_astar.py that never ends would otherwise hang
-    pytest before any check runs.
+    pytest before any check runs, and one that calls exit would stop pytest
+    with an internal error; either is reported as this file failing to load.
     """
-    return (yield from _watched(BUDGET_SECONDS, ImportTimedOut))
+    try:
+        return (yield from _watched(BUDGET_SECONDS, ImportTimedOut))
+    except pytest.fail.Exception as failure:
+        return pytest.CollectReport(collector.nodeid, "failed", str(failure.msg), [])
+
+
+def exit_message(error: SystemExit) -> str:
+    """What to tell a student whose code called exit."""
+    return (f"the code called exit ({error.code!r}) while it ran: is there a sys.exit(), "
+            "exit() or quit() in P1_astar.py (at the top level, or in a method)? Remove it: "
+            "the checks, and the grader, import the file and call its methods.")
 
 
 def _watched(seconds, timed_out):
@@ -74,6 +85,8 @@ def _watched(seconds, timed_out):
         result = yield
     except TimedOut as error:
         message = str(error)
+    except SystemExit as error:  # pytest would stop with an INTERNALERROR
+        message = exit_message(error)
     else:
         return result
     finally:

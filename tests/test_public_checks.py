@@ -156,6 +156,22 @@ def test_a_file_that_never_finishes_importing_is_stopped_too(release):
     assert "The public checks could not even be loaded" in result.stdout
 
 
+@pytest.mark.parametrize("where", ["top", "solve"])
+def test_a_file_that_calls_exit_is_reported_not_an_internal_error(release, where):
+    text = (release / "P1_astar.py").read_text()
+    if where == "top":
+        text = "import sys\nsys.exit(0)\n" + text
+    else:
+        text = text.replace("    def solve(self):\n", "    def solve(self):\n"
+                            "        raise SystemExit(3)\n", 1)
+    (release / "P1_astar.py").write_text(text)
+    result = public_checks(release)
+    assert "INTERNALERROR" not in result.stdout + result.stderr
+    code = "0" if where == "top" else "3"
+    assert f"the code called exit ({code}) while it ran" in result.stdout
+    assert result.returncode == (2 if where == "top" else 1)
+
+
 def test_the_trap_worlds_shortest_length_is_the_kits():
     # The number written into the public checks is what the kit's oracle gives.
     import ast
