@@ -176,7 +176,9 @@ def from_run(problem: Problem, observation: dict, own_distance: bool = False) ->
     """What the final labels of a run whose result was wrong show, if anything."""
     final = observation.get("final") if isinstance(observation.get("final"), dict) else {}
     return (from_no_expansions(observation) or from_reexpansion(observation)
-            or from_step_costs(problem, final, own_distance) or from_parents(problem, final)
+            or from_step_costs(problem, final, own_distance)
+            # g from the student's own distance is not the judge's cost: no parent check then
+            or (None if own_distance else from_parents(problem, final))
             or from_form(problem, decode_labels(final.get("g")), decode_labels(final.get("f"))))
 
 
