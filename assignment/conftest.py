@@ -11,8 +11,11 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 
 _COLLECTED = pytest.StashKey[int]()
 
-# Every public check takes well under a second with a correct planner.
-BUDGET_SECONDS = 5.0
+# Every public check takes well under a second with a correct planner; on a
+# slow or busy machine, set PUBLIC_CHECK_SECONDS to give each check more.
+BUDGET_SECONDS = float(os.environ.get("PUBLIC_CHECK_SECONDS", "5"))
+# Importing numpy and matplotlib alone can take seconds on a laptop.
+IMPORT_SECONDS = max(30.0, BUDGET_SECONDS)
 
 
 class TimedOut(BaseException):
@@ -34,7 +37,7 @@ class ImportTimedOut(TimedOut):
     """Raised while the checks' file (and so P1_astar.py) is being imported."""
 
     def __str__(self):
-        return (f"importing P1_astar.py did not finish within {BUDGET_SECONDS:g} s and was "
+        return (f"importing P1_astar.py did not finish within {IMPORT_SECONDS:g} s and was "
                 "stopped: is there code at the top level of the file (outside the class) "
                 "that never ends?")
 
@@ -54,7 +57,7 @@ def pytest_make_collect_report(collector):
     with an internal error; either is reported as this file failing to load.
     """
     try:
-        return (yield from _watched(BUDGET_SECONDS, ImportTimedOut))
+        return (yield from _watched(IMPORT_SECONDS, ImportTimedOut))
     except pytest.fail.Exception as failure:
         return pytest.CollectReport(collector.nodeid, "failed", str(failure.msg), [])
 

@@ -277,7 +277,9 @@ def public_outcomes(name: str, folder: Path) -> dict[str, bool]:
     (release / "P1_astar.py").write_text(source_of(name))
     subprocess.run([sys.executable, "-m", "pytest", "-p", "no:cacheprovider", "-q",
                     "--junitxml", str(release / "report.xml")], cwd=release, timeout=300,
-                   capture_output=True, env={"PATH": "/usr/bin:/bin", "MPLBACKEND": "Agg"})
+                   capture_output=True, env={"PATH": "/usr/bin:/bin", "MPLBACKEND": "Agg",
+                                             # a busy machine must not fail a check
+                                             "PUBLIC_CHECK_SECONDS": "10"})
     outcomes: dict[str, bool] = {}
     for case in ElementTree.parse(release / "report.xml").iter("testcase"):
         check = case.get("name").split("[")[0]

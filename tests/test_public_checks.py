@@ -151,7 +151,7 @@ def test_a_file_that_never_finishes_importing_is_stopped_too(release):
     (release / "P1_astar.py").write_text("while True:\n    pass\n")
     result = public_checks(release)
     assert result.returncode == 2
-    assert ("importing P1_astar.py did not finish within 5 s and was stopped: is there code "
+    assert ("importing P1_astar.py did not finish within 30 s and was stopped: is there code "
             "at the top level of the file (outside the class) that never ends?") in result.stdout
     assert "The public checks could not even be loaded" in result.stdout
 
