@@ -1,0 +1,1 @@
+"""Test data of the similarity report: independent solutions, copies, the rates."""
