@@ -51,6 +51,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              f"{os.cpu_count() or 1})")
     parser.add_argument("--force", action="store_true",
                         help="regrade students whose results are already in DIR")
+    parser.add_argument("--no-similarity", action="store_true",
+                        help="skip the summary's similarity report (pairs of near-identical "
+                             "files, with side-by-side pages in DIR/similarity/)")
     parser.add_argument("--assignment", metavar="NAME",
                         help="the nbgrader assignment to grade, when the tree holds several")
     parser.add_argument("--lms-pattern", action="append", metavar="REGEX",
@@ -99,6 +102,7 @@ def _grade(args: argparse.Namespace, submissions) -> int:
     from .batch import pending, run_batch
     from .progress import reporter
     from .report import write_summary
+    from .similarity_report import similarity_section
 
     try:
         args.out.mkdir(parents=True, exist_ok=True)
@@ -124,7 +128,9 @@ def _grade(args: argparse.Namespace, submissions) -> int:
               f"graded and saved in {args.out}; run the same command again to resume",
               file=sys.stderr)
         return 130
-    summary = write_summary(args.out, records)
+    similarity = similarity_section(args.out, submissions, records,
+                                    enabled=not args.no_similarity)
+    summary = write_summary(args.out, records, similarity)
     _print_ending(args.out, records, summary)
     return 0
 

@@ -22,27 +22,31 @@ HTML = "summary.html"
 MARKDOWN = "summary.md"
 
 
-def write_summary(out: Path, records: list[dict]) -> Path:
-    """Write summary.html and summary.md into ``out``; return the HTML's path."""
+def write_summary(out: Path, records: list[dict], similarity: dict | None = None) -> Path:
+    """Write summary.html and summary.md into ``out``; return the HTML's path.
+
+    ``similarity`` is the similarity step's section
+    (``similarity_report.similarity_section``); None leaves the section out.
+    """
     summary = class_summary(records, out)
-    atomic_write(out / HTML, render_html(summary, records))
-    atomic_write(out / MARKDOWN, render_markdown(summary))
+    atomic_write(out / HTML, render_html(summary, records, similarity))
+    atomic_write(out / MARKDOWN, render_markdown(summary, similarity))
     return out / HTML
 
 
-def render_html(summary: dict, records: list[dict]) -> str:
+def render_html(summary: dict, records: list[dict], similarity: dict | None = None) -> str:
     """The summary page, with its plots."""
     totals = [r["total"] for r in records if r["status"] not in NOT_COUNTED]
     images = {"histogram": plots.histogram(totals, summary["max_total"]),
               "pass_rates": plots.pass_rates(summary["tests"])}
     return _environment(autoescape=True).get_template("summary.html.j2").render(
-        s=summary, groups=GROUPS, images=images)
+        s=summary, groups=GROUPS, images=images, sim=similarity)
 
 
-def render_markdown(summary: dict) -> str:
+def render_markdown(summary: dict, similarity: dict | None = None) -> str:
     """The same summary as Markdown, for a terminal or an email."""
     return _environment(autoescape=False).get_template("summary.md.j2").render(
-        s=summary, groups=GROUPS)
+        s=summary, groups=GROUPS, sim=similarity)
 
 
 def _environment(autoescape: bool) -> jinja2.Environment:

@@ -1,0 +1,190 @@
+"""The similarity step of a batch: find the pairs, write their pages, feed the summary.
+
+It runs after grading, in the batch's own process, and only reads the files
+and the records (``similarity.py`` does the finding). Each pair gets a page,
+``DIR/similarity/<a>__<b>.html``: the two files side by side, function by
+function (so a copy with its methods reordered lines up), then whole.
+
+Nothing here may cost the batch: an exception becomes one warning line, and
+the summary says the report was not made.
+"""
+
+from __future__ import annotations
+
+import difflib
+import hashlib
+import json
+import re
+import sys
+from collections.abc import Callable, Iterable
+from pathlib import Path
+
+import jinja2
+
+from .outputs import atomic_write
+from .records import source_of
+from .similarity import Pair, Report, find_similar
+from .submission import Submission
+
+FOLDER = "similarity"
+MADE, OFF, FAILED = "made", "off", "failed"
+WHOLE_FILE_LINES = 3000  # past this the whole-file table is too slow to diff and read
+NOT_COMPARED = ("no_submission",)
+MAX_SHOWN = 200  # pairs listed and given a page; past that the summary counts the rest
+
+
+def skeleton_source() -> bytes:
+    """The released skeleton, as the kit keeps it (``resources/given``)."""
+    from autograder.sandbox.workdir import resource_path
+
+    return resource_path("given", "P1_astar.py").read_bytes()
+
+
+def similarity_section(out: Path, submissions: Iterable[Submission], records: list[dict],
+                       enabled: bool = True,
+                       warn: Callable[[str], None] | None = None) -> dict:
+    """Find the class's similar pairs, write their pages, return the summary's section.
+
+    Never raises (but for an interrupt): a failure is reported through
+    ``warn`` (stderr by default) and the section says the report was not made.
+    """
+    if not enabled:
+        return {"state": OFF}
+    warn = warn or (lambda line: print(line, file=sys.stderr))
+    try:
+        sources = class_sources(submissions, records)
+        report = find_similar(sources, skeleton_source(), records, shift=world_shift())
+        links = write_pages(out, report.pairs[:MAX_SHOWN], sources)
+        return section(report, links)
+    except Exception as error:  # noqa: BLE001 - the grades are written; keep them
+        warn(f"astar-kit grade: the similarity report was not made "
+             f"({type(error).__name__}: {error})")
+        return {"state": FAILED, "error": f"{type(error).__name__}: {error}"}
+
+
+def class_sources(submissions: Iterable[Submission], records: list[dict]) -> dict[str, bytes]:
+    """Each graded student's file, by student (no file, no entry)."""
+    status = {r["student"]: r["status"] for r in records}
+    sources = {}
+    for submission in submissions:
+        if status.get(submission.student, NOT_COMPARED[0]) in NOT_COMPARED:
+            continue
+        source, _ = source_of(submission)
+        if source is not None:
+            sources[submission.student] = source
+    return sources
+
+
+def world_shift() -> Callable[[dict, str], tuple[float, float]]:
+    """``shift(record, test)``: how far that test's world was moved for the student.
+
+    Placed worlds (``judge/placement.py``) move each student's states, so a
+    state in a record is compared only once moved back to the rubric's frame.
+    """
+    from autograder.judge.problems import rect_spec
+    from autograder.judge.rubric import all_tests
+    from autograder.judge.worlds import HIDDEN, hidden_worlds
+
+    names = {json.dumps(rect_spec(w), sort_keys=True): w.name for w in HIDDEN}
+    world_of = {}
+    for test in all_tests():
+        for case in test.cases:
+            spec = case.payload.get("world")
+            name = names.get(json.dumps(spec, sort_keys=True)) if isinstance(spec, dict) else None
+            if name:
+                world_of.setdefault(test.name, name)
+    shifts: dict[int, dict] = {}
+
+    def shift(record: dict, test: str) -> tuple[float, float]:
+        seed, world = record.get("world_seed"), world_of.get(test)
+        if seed is None or world is None:
+            return (0.0, 0.0)
+        if seed not in shifts:
+            shifts[seed] = hidden_worlds(seed).shift
+        return shifts[seed].get(world, (0, 0))
+
+    return shift
+
+
+def section(report: Report, links: dict[tuple[str, str], str]) -> dict:
+    """The summary's section: one row per pair that has a page, and what the step did."""
+    shown = [p for p in report.pairs if (p.a, p.b) in links]
+    return {
+        "state": MADE,
+        "pairs": [{"a": p.a, "b": p.b, "score": p.score, "strength": p.strength,
+                   "shared": p.shared, "reason": p.reason, "link": links[(p.a, p.b)]}
+                  for p in shown],
+        "more": len(report.pairs) - len(shown),
+        "notes": [{"student": s, "note": n} for s, n in sorted(report.notes.items())],
+        "students": report.students, "compared": report.compared,
+        "all_pairs": report.all_pairs,
+    }
+
+
+# -- the pages ---------------------------------------------------------------------
+
+def page_name(a: str, b: str) -> str:
+    """``<a>__<b>.html``, with a hash instead where an id would not make a safe name."""
+    name = f"{a}__{b}"
+    safe = re.sub(r"[^\w.~@+-]", "_", name)
+    if safe != name or name.startswith("."):
+        safe = f"{safe.lstrip('.')}-{hashlib.sha256(name.encode()).hexdigest()[:8]}"
+    return f"{safe}.html"
+
+
+def write_pages(out: Path, pairs: list[Pair], sources: dict[str, bytes]) -> dict:
+    """One page per pair under ``DIR/similarity/``; pages of older runs' pairs go."""
+    folder = out / FOLDER
+    links = {}
+    for pair in pairs:
+        name = page_name(pair.a, pair.b)
+        atomic_write(folder / name, pair_page(pair, sources[pair.a], sources[pair.b]))
+        links[(pair.a, pair.b)] = f"{FOLDER}/{name}"
+    keep = {Path(link).name for link in links.values()}
+    for stale in folder.glob("*__*.html") if folder.is_dir() else ():
+        if stale.name not in keep:  # a pair no longer similar must not keep its page
+            stale.unlink(missing_ok=True)
+    return links
+
+
+def pair_page(pair: Pair, source_a: bytes, source_b: bytes) -> str:
+    """The side-by-side page of a pair (every file's text escaped by the template)."""
+    lines_a, lines_b = _lines(source_a), _lines(source_b)
+    functions = [{"a": m.a, "b": m.b, "share": m.share,
+                  "rows": side_by_side(lines_a, lines_b, m.a_span, m.b_span)}
+                 for m in pair.matches if m.a_span and m.b_span]
+    whole = None
+    if max(len(lines_a), len(lines_b)) <= WHOLE_FILE_LINES:
+        whole = side_by_side(lines_a, lines_b)
+    return _environment().get_template("similarity_pair.html.j2").render(
+        pair=pair, functions=functions, whole=whole)
+
+
+def side_by_side(a: list[str], b: list[str], span_a: tuple[int, int] | None = None,
+                 span_b: tuple[int, int] | None = None) -> list[tuple]:
+    """Rows ``(kind, line of a, text of a, line of b, text of b)`` of two line ranges.
+
+    ``kind`` is ``same`` or ``changed``; a side with nothing to show has None.
+    """
+    first_a, last_a = span_a or (1, len(a))
+    first_b, last_b = span_b or (1, len(b))
+    a, b = a[first_a - 1:last_a], b[first_b - 1:last_b]
+    rows = []
+    matcher = difflib.SequenceMatcher(None, a, b, autojunk=False)
+    for tag, i1, i2, j1, j2 in matcher.get_opcodes():
+        for k in range(max(i2 - i1, j2 - j1)):
+            i, j = i1 + k, j1 + k
+            left = (first_a + i, a[i]) if i < i2 else (None, None)
+            right = (first_b + j, b[j]) if j < j2 else (None, None)
+            rows.append(("same" if tag == "equal" else "changed", *left, *right))
+    return rows
+
+
+def _lines(source: bytes) -> list[str]:
+    return source.decode("utf-8", errors="replace").expandtabs(4).splitlines()
+
+
+def _environment() -> jinja2.Environment:
+    return jinja2.Environment(loader=jinja2.PackageLoader("autograder.grade", "templates"),
+                              autoescape=True, undefined=jinja2.StrictUndefined,
+                              trim_blocks=True, lstrip_blocks=True, keep_trailing_newline=True)
