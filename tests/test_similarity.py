@@ -19,7 +19,7 @@ from similarity.copies import (
 )
 
 from autograder.grade import similarity_report
-from autograder.grade.report import write_summary
+from autograder.grade.report import render_markdown, write_summary
 from autograder.grade.similarity import (
     FLAG_SCORE,
     STRONG,
@@ -34,6 +34,7 @@ from autograder.grade.similarity_report import (
     skeleton_source,
 )
 from autograder.grade.submission import Submission
+from autograder.grade.summary import class_summary
 
 ROOT = Path(__file__).resolve().parents[1]
 SOLUTIONS = {p.stem: p.read_text() for p in INDEPENDENT}
@@ -245,13 +246,12 @@ def test_a_failing_step_is_one_warning_and_the_summary_says_so(tmp_path, monkeyp
     section = similarity_section(tmp_path, [], summary_records, warn=warnings.append)
     assert warnings == ["astar-kit grade: the similarity report was not made "
                         "(RuntimeError: boom)"]
-    write_summary(tmp_path, summary_records, section)
-    assert "The similarity report was not made: RuntimeError: boom." in (
-        tmp_path / "summary.md").read_text()
-    write_summary(tmp_path, summary_records, similarity_section(tmp_path, [], [], False))
-    assert "turned off (`--no-similarity`)" in (tmp_path / "summary.md").read_text()
-    write_summary(tmp_path, summary_records)
-    assert "Similar submissions" not in (tmp_path / "summary.html").read_text()
+    summary = class_summary(summary_records)
+    assert "The similarity report was not made: RuntimeError: boom." in render_markdown(
+        summary, section)
+    off = similarity_section(tmp_path, [], summary_records, enabled=False)
+    assert "turned off (`--no-similarity`)" in render_markdown(summary, off)
+    assert "Similar submissions" not in render_markdown(summary)
 
 
 @pytest.fixture

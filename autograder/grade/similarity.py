@@ -48,13 +48,14 @@ import builtins
 import zlib
 from collections import Counter, defaultdict
 from collections.abc import Callable, Iterable, Iterator, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 from itertools import combinations
 
 K = 12                  # tokens per k-gram: about two lines of code
 WINDOW = 6              # winnowing window, in k-grams
-MIN_FINGERPRINTS = 2    # shared fingerprints that make a pair a candidate
+MIN_FINGERPRINTS = 2    # shared fingerprints that make a pair a candidate...
+CANDIDATE_SHARE = 0.2   # ...and this share of the smaller file's (a flagged pair shares most)
 FLAG_SCORE = 0.75       # share of the pair's own code in common to flag it
 WEAK_SCORE = 0.45       # share that, with identical wrong traces, lists a weak pair
 MIN_SHARED = 60         # own tokens each side must share (a short file proves little)
@@ -89,6 +90,8 @@ class Reduced:
     fingerprints: frozenset[int] = frozenset()
     own_tokens: int = 0
     mine: tuple[int, ...] = ()               # the units holding own code
+    where: dict[int, list[tuple[int, int]]] = field(default_factory=dict)  # own k-gram:
+    #                                          (unit, position) of each place it starts
 
     def own_units(self) -> Iterator[tuple[Unit, tuple[int, ...]]]:
         """(unit, its k-grams) of each unit holding own code: the rest never matches."""
@@ -484,6 +487,10 @@ def mark_own(files: list[Reduced], given: frozenset[int]) -> None:
     for f in files:
         f.own = frozenset(h for g in f.grams for h in g if h not in given and h not in common)
         f.mine = tuple(i for i, g in enumerate(f.grams) if not f.own.isdisjoint(g))
+        for unit in f.mine:
+            for position, h in enumerate(f.grams[unit]):
+                if h in f.own:
+                    f.where.setdefault(h, []).append((unit, position))
         f.own_tokens = sum(_covered(u, g, f.own) for u, g in f.own_units())
         f.fingerprints = frozenset().union(
             *(winnow([h for h in g if h in f.own]) for _, g in f.own_units()))
@@ -499,10 +506,33 @@ def _covered(unit: Unit, grams: tuple[int, ...], keep: frozenset[int] | set[int]
     return sum(marks)
 
 
+def _covered_by(f: Reduced, both: frozenset[int]) -> int:
+    """How many of the file's tokens lie in one of the k-grams ``both``.
+
+    Reads only the places those k-grams start (``where``), so comparing two
+    files that share little costs little.
+    """
+    marks: dict[int, bytearray] = {}
+    for h in both:
+        for unit, position in f.where[h]:
+            length = len(f.units[unit].tokens)
+            width = min(K, length)
+            row = marks.get(unit)
+            if row is None:
+                row = marks[unit] = bytearray(length)
+            row[position:position + width] = b"\1" * width
+    return sum(sum(row) for row in marks.values())
+
+
 # -- which pairs, and how alike ------------------------------------------------------
 
 def candidate_pairs(files: list[Reduced]) -> list[tuple[Reduced, Reduced]]:
-    """The pairs sharing at least MIN_FINGERPRINTS fingerprints, from an inverted index."""
+    """The pairs sharing enough fingerprints, found through an inverted index.
+
+    Enough is MIN_FINGERPRINTS, and CANDIDATE_SHARE of the smaller file's:
+    fingerprints are a sample of the k-grams, so a pair whose code is mostly
+    shared shares most of them, and a pair with a few idioms in common few.
+    """
     index: dict[int, list[int]] = defaultdict(list)
     for position, f in enumerate(files):
         for h in f.fingerprints:
@@ -511,7 +541,8 @@ def candidate_pairs(files: list[Reduced]) -> list[tuple[Reduced, Reduced]]:
     for holders in index.values():
         shared.update(combinations(holders, 2))  # holders are in file order: i < j
     return [(files[i], files[j]) for (i, j), n in sorted(shared.items())
-            if n >= MIN_FINGERPRINTS]
+            if n >= max(MIN_FINGERPRINTS, CANDIDATE_SHARE * min(
+                len(files[i].fingerprints), len(files[j].fingerprints)))]
 
 
 def every_pair(files: list[Reduced]) -> list[tuple[Reduced, Reduced]]:
@@ -522,8 +553,7 @@ def every_pair(files: list[Reduced]) -> list[tuple[Reduced, Reduced]]:
 def compare(a: Reduced, b: Reduced) -> tuple[float, int]:
     """The full comparison: (score, own tokens in common on the smaller side)."""
     both = a.own & b.own
-    in_a = sum(_covered(u, g, both) for u, g in a.own_units())
-    in_b = sum(_covered(u, g, both) for u, g in b.own_units())
+    in_a, in_b = _covered_by(a, both), _covered_by(b, both)
     total = a.own_tokens + b.own_tokens
     return ((in_a + in_b) / total if total else 0.0), min(in_a, in_b)
 
