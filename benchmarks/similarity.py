@@ -200,12 +200,15 @@ def _row(name: str, run: dict, planted: set, members: set[str]) -> None:
 
 
 def rates() -> None:
-    from similarity.measure import detections, false_flags
+    from similarity.measure import detections, false_flags, margins
 
     false, independent = false_flags()
     found, wanted = detections()
+    highest, lowest = margins()
     print(f"\nfalse flags among independent correct files: {len(false)} of "
-          f"{len(independent)} pairs; copies detected: {len(found)} of {len(wanted)}")
+          f"{len(independent)} pairs (highest score {highest:.2f}); copies detected: "
+          f"{len(found)} of {len(wanted)} (lowest score {lowest:.2f}); flagged from "
+          f"{S.FLAG_SCORE:.2f}, weak from {S.WEAK_SCORE:.2f}")
 
 
 def _astar(tree: ast.Module) -> ast.ClassDef:

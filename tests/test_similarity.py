@@ -24,6 +24,7 @@ from autograder.grade.similarity import (
     FLAG_SCORE,
     STRONG,
     WEAK,
+    WEAK_SCORE,
     find_similar,
     parse,
 )
@@ -118,6 +119,8 @@ def test_no_two_independent_correct_files_are_flagged_and_every_copy_is():
     found, wanted = measure.detections()
     assert (len(false), len(independent)) == (0, 50)
     assert (len(found), len(wanted)) == (26, 26)
+    highest, lowest = measure.margins()
+    assert highest < WEAK_SCORE <= FLAG_SCORE <= lowest
 
 
 def test_code_given_in_the_skeleton_is_no_evidence():

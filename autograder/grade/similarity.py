@@ -162,6 +162,7 @@ class Report:
     students: int
     compared: int          # pairs compared in full
     candidates: str = "index"
+    scores: dict[frozenset[str], float] = field(default_factory=dict)  # with keep_scores
 
     @property
     def all_pairs(self) -> int:
@@ -615,7 +616,7 @@ def _is_point(value) -> bool:
 
 def find_similar(sources: Mapping[str, bytes], skeleton: bytes,
                  records: Iterable[dict] = (), shift: Shift | None = None,
-                 all_pairs: bool = False) -> Report:
+                 all_pairs: bool = False, keep_scores: bool = False) -> Report:
     """The suspicious pairs of a class.
 
     Parameters
@@ -633,6 +634,9 @@ def find_similar(sources: Mapping[str, bytes], skeleton: bytes,
     all_pairs : bool
         Compare every pair in full instead of the index's candidates (the
         benchmark's baseline; the same pairs come out).
+    keep_scores : bool
+        Keep the score of every pair compared, flagged or not (``Report.scores``),
+        to measure how far apart flagged and unflagged pairs lie.
 
     Returns
     -------
@@ -645,14 +649,17 @@ def find_similar(sources: Mapping[str, bytes], skeleton: bytes,
     by_student = {r["student"]: r for r in records if "student" in r}
     traces = {s: wrong_traces(r, shift) for s, r in by_student.items()}
     candidates = every_pair(files) if all_pairs else candidate_pairs(files)
-    pairs = []
+    pairs, scores = [], {}
     for a, b in candidates:
+        if keep_scores:
+            scores[frozenset((a.student, b.student))] = compare(a, b)[0]
         pair = None if _same_student(a, b, by_student) else judge_pair(a, b, traces)
         if pair is not None:
             pairs.append(pair)
     pairs.sort(key=lambda p: (p.strength != STRONG, -p.score, p.a, p.b))
     notes = {f.student: f.note for f in files if f.note}
-    return Report(pairs, notes, len(files), len(candidates), "all" if all_pairs else "index")
+    return Report(pairs, notes, len(files), len(candidates), "all" if all_pairs else "index",
+                  scores)
 
 
 def judge_pair(a: Reduced, b: Reduced, traces: Mapping[str, set[Trace]]) -> Pair | None:

@@ -85,3 +85,20 @@ def detections() -> tuple[set[frozenset[str]], set[frozenset[str]]]:
         wanted.add(frozenset((name, base)))
         found |= flagged(report) & {frozenset((name, base))}
     return found, wanted
+
+
+def margins() -> tuple[float, float]:
+    """(the highest score of an independent pair, the lowest of a copy and its source)."""
+    files = correct_files()
+    independent = find_similar({n: text.encode() for n, (_, text) in files.items()},
+                               skeleton_source(), all_pairs=True, keep_scores=True)
+    pairs = independent_pairs(files)
+    highest = max(score for pair, score in independent.scores.items() if pair in pairs)
+    lowest = 1.0
+    sources = {p.stem: p.read_text() for p in INDEPENDENT}
+    sources["reference"] = REFERENCE.read_text()
+    for name, (base, text) in sorted(copies().items()):
+        report = find_similar({base: sources[base].encode(), name: text.encode()},
+                              skeleton_source(), all_pairs=True, keep_scores=True)
+        lowest = min(lowest, report.scores[frozenset((base, name))])
+    return highest, lowest
