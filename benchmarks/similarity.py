@@ -8,14 +8,15 @@ the released skeleton with each of the four stubs taken from one of five
 base solutions (the reference and the four independent ones of
 tests/similarity), drawn at random, then mutated as students differ: a
 statement of their own here and there, operands swapped, ``x += y`` written
-out, variables renamed, methods reordered. C of them (default 10) are
+out, methods reordered (renaming would change nothing the report sees). C of them (default 10) are
 instead disguised copies of another student (tests/similarity/copies.py:
 renamed, reordered, recommented, reformatted).
 
-It then runs ``find_similar`` on the class with its inverted index, at N/4,
-N/2 and N students (the index's cost should grow about linearly), and once
-with every pair compared in full (the baseline: N(N-1)/2 comparisons) at N,
-and prints the seconds and the full comparisons of each, the ratio, whether
+It then runs the similarity step with its inverted index on N/4, N/2 and
+N of the students (half from each end of the class, so each part holds
+planted copies; its cost should grow about linearly), and once with every
+pair compared in full (the baseline: N(N-1)/2 comparisons) at N,
+and prints the CPU seconds and the full comparisons of each, the ratio, whether
 both found the same pairs and how many planted copies were found. With
 ``--rates`` it also prints the false-flag and detection rates of
 tests/similarity/measure.py. Speed is never asserted in the unit tests.

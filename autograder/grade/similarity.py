@@ -12,7 +12,8 @@ what a copier changes for free is gone:
   on ``self`` and the module-level names the student made up become
   placeholders numbered by first use, so a copy with every variable renamed
   gives the very same stream;
-- the text of strings, and type annotations.
+- the text of strings, and type annotations;
+- functions copied verbatim from the skeleton, which are skipped outright.
 
 What a copier does not choose stays: builtins, imported modules, the
 skeleton's own names (``self.cost_to_arrive``, ``find_best_est_cost_through``),
@@ -27,9 +28,10 @@ is not mistaken for an idiom). What is left is the file's *own* code.
 
 Not every pair is compared. Each file's own k-grams are winnowed into
 fingerprints (as MOSS does); an inverted index from fingerprint to files
-proposes the pairs sharing at least ``MIN_FINGERPRINTS`` of them, and only
-those are compared in full: the share of both files' own tokens that lie in
-a k-gram the other file also has (``score``).
+proposes the pairs sharing at least ``MIN_FINGERPRINTS`` of them and
+``CANDIDATE_SHARE`` of the smaller file's, and only those are compared in
+full: the share of both files' own tokens that lie in a k-gram the other
+file also has (``score``).
 
 A pair is flagged when its score reaches ``FLAG_SCORE`` and each side shares
 at least ``MIN_SHARED`` tokens (a few lines of a tiny file prove nothing).
