@@ -114,7 +114,8 @@ def test_a_lesson_trace_that_departs_shows_the_table_and_says_what_departed(rele
             "after step 2, came_from[B] = S, but its g = 3 comes from A: the parent must "
             "change with g.") in result.stdout
     departing = [line for line in result.stdout.splitlines() if line.startswith("!!    2 |")]
-    assert departing == ["!!    2 | A       {B:3, C:9}             | A       {B:3, C:9}"]
+    # Once in the failure, and again in pytest's short summary where CI is set.
+    assert set(departing) == {"!!    2 | A       {B:3, C:9}             | A       {B:3, C:9}"}
     assert "!! came_from yours: A<-S B<-S C<-A" in result.stdout
 
 
