@@ -9,6 +9,9 @@ stub's section lists its failures before its passes. On the page a passing
 test is folded in a closed ``<details>`` and a failure is open, so the
 page reads as the list of what went wrong without any script.
 
+``stub_section`` renders one stub's section alone, with the same blocks,
+for the kit's graded cell of that stub in nbgrader's feedback page.
+
 Visibility: with ``after_published``, hidden tests show only their name,
 points and pass/fail until grades are published; the Gradescope
 results.json carries the matching ``visibility`` field.
@@ -17,6 +20,7 @@ results.json carries the matching ``visibility`` field.
 from __future__ import annotations
 
 import base64
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -27,10 +31,10 @@ from autograder.judge.placement import shifted
 from autograder.judge.rubric import GROUPS
 from autograder.judge.worlds import by_name
 
+from . import VISIBILITIES
 from .pictures import run_picture
 from .priorities import fix_first
 
-VISIBILITIES = ("visible", "after_published")
 ALWAYS_PICTURED = "integration.hw2_simple"
 _markdown = mistune.create_markdown(escape=True, plugins=["table"])
 _templates = jinja2.Environment(
@@ -131,10 +135,15 @@ def points(value: float) -> str:
 _templates.filters["points"] = points
 
 
-def feedback_files(record: dict, visibility: str = "visible") -> dict[str, bytes]:
-    """feedback.md, feedback.html and img/*.png of one student, by relative path."""
+def check_visibility(visibility: str) -> None:
+    """Raise ValueError unless ``visibility`` is one of :data:`VISIBILITIES`."""
     if visibility not in VISIBILITIES:
         raise ValueError(f"visibility must be one of {VISIBILITIES}, got {visibility!r}")
+
+
+def feedback_files(record: dict, visibility: str = "visible") -> dict[str, bytes]:
+    """feedback.md, feedback.html and img/*.png of one student, by relative path."""
+    check_visibility(visibility)
     shown = shown_tests(record, visibility)
     pictures = pictures_for(record, shown)
     withheld = {item.name for item in shown if item.withheld}
@@ -145,6 +154,49 @@ def feedback_files(record: dict, visibility: str = "visible") -> dict[str, bytes
         **context, markdown=_markdown, image=lambda name: _data_uri(pictures[name]))
     files = {f"img/{name}": png for name, png in pictures.items()}
     return {**files, "feedback.md": markdown.encode(), "feedback.html": html.encode()}
+
+
+def stub_section(record: dict, stub: str, visibility: str = "visible",
+                 notes: Sequence[str] = ()) -> str:
+    """One stub's section of the feedback, as a self-contained HTML fragment.
+
+    The same blocks as that stub's section of ``feedback.html``: the "Fix
+    first" entries of its tests, then each test with its message (failures
+    first, open) and the picture of a failed map case embedded as a base64
+    PNG, under the same visibility rule.
+
+    Parameters
+    ----------
+    record : dict
+        A grading record (``grade.records.grade_one``).
+    stub : str
+        The rubric group whose tests the section shows.
+    visibility : str
+        ``"visible"`` or ``"after_published"`` (hidden tests by name and
+        points only).
+    notes : sequence of str
+        Markdown notes shown above the list, each prefixed "Note:".
+
+    Returns
+    -------
+    str
+        The fragment: one ``<div class="astar-kit">`` with its own scoped style.
+
+    Raises
+    ------
+    ValueError
+        If ``visibility`` is not one of :data:`VISIBILITIES`.
+    """
+    check_visibility(visibility)
+    # Grouping and pictures over this stub's tests alone: an entry of the
+    # whole record could count points lost in another stub's cell.
+    mine = {**record, "tests": [test for test in record["tests"] if test["stub"] == stub]}
+    shown = shown_tests(mine, visibility)
+    pictures = pictures_for(mine, shown)
+    withheld = {item.name for item in shown if item.withheld}
+    return _templates.get_template("stub.html.j2").render(
+        stub=stub, tests=failures_first(shown), fix_first=fix_first(mine, withheld),
+        notes=list(notes), markdown=_markdown, image=lambda name: _data_uri(pictures[name]))
 
 
 def write_feedback(folder: Path, record: dict, visibility: str = "visible") -> None:
