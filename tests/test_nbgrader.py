@@ -26,7 +26,7 @@ from autograder.judge.rubric import GROUPS, all_tests
 from autograder.nbgrader import cells, leaks, run_cell, summary
 from autograder.nbgrader.course import CONFIG, CourseError, CourseSpec, plan_course, write_course
 from autograder.nbgrader.gradebook import GradebookError, write_scores
-from autograder.nbgrader.preprocessors import ClearStudentOutputs, HideHiddenTests
+from autograder.nbgrader.preprocessors import ClearStudentOutputs, HideHiddenTests, KitFeedback
 
 REPO = Path(__file__).resolve().parents[1]
 SOLUTION = REPO / "solutions" / "P1_astar.py"
@@ -249,6 +249,7 @@ def test_the_feedback_filters_take_the_html_exporters_shared_setting_quietly(cap
     with caplog.at_level(logging.WARNING):
         HideHiddenTests(config=config)
         ClearStudentOutputs(config=config)
+        KitFeedback(config=config)
     assert "not recognized" not in caplog.text
 
 
@@ -298,8 +299,9 @@ def test_init_config_holds_every_setting_the_traps_need(tmp_path):
     assert config.Execute.timeout == cells.EXECUTE_TIMEOUT
     assert config.Execute.timeout_func is cells.execute_timeout
     names = [p.__name__ for p in config.GenerateFeedback.preprocessors]
-    assert names == ["GetGrades", "HideHiddenTests", "ClearStudentOutputs",
+    assert names == ["GetGrades", "HideHiddenTests", "ClearStudentOutputs", "KitFeedback",
                      "CSSHTMLHeaderPreprocessor"]
+    assert config.KitFeedback.visibility == "visible"  # astar-kit grade's default
     assert config.FileNameCollectorPlugin.valid_ext == [".ipynb", ".py"]
     assert config.ZipCollectApp.collector_plugin == (
         "autograder.nbgrader.collector.LmsCollectorPlugin")

@@ -12,7 +12,11 @@ score):
    its numbers, survives of the outputs;
 2. :class:`ClearStudentOutputs`: no outputs of ungraded code cells, because
    during autograde a student's cell runs next to the kit and could print
-   the hidden tests' sources into its own output.
+   the hidden tests' sources into its own output;
+3. :class:`KitFeedback`: in each of the kit's graded cells, between the
+   report and the score, the stub's section of the kit's feedback, rendered
+   from a grading the instructor's process made or trusts
+   (:mod:`.cell_feedback`), never from what the cell printed.
 
 Autograde's sanitizing step uses :class:`QuietOverwriteCells` in place of
 nbgrader's ``OverwriteCells``: the same restoring of every locked cell, but
@@ -26,7 +30,9 @@ from __future__ import annotations
 import nbformat
 from nbgrader import utils
 from nbgrader.preprocessors import ClearHiddenTests, NbGraderPreprocessor, OverwriteCells
-from traitlets import List
+from traitlets import Enum, List
+
+from autograder.feedback import VISIBILITIES
 
 from . import summary
 from .cells import cell_of
@@ -126,6 +132,60 @@ class ClearStudentOutputs(NbGraderPreprocessor):
         if cell.cell_type == "code" and not utils.is_grade(cell):
             cell.outputs = []
             cell.execution_count = None
+        return cell, resources
+
+
+class KitFeedback(NbGraderPreprocessor):
+    """Explain each of the kit's graded cells as feedback.md explains its stub.
+
+    Runs after :class:`HideHiddenTests`, which has left each kit cell its
+    report and score only. Each gets the stub's section of the kit's
+    feedback as an HTML output, just before its score; the first also gets
+    the notes on the whole submission (a supplied notebook, a constructor
+    that changed given state). The section comes from a trusted grading of
+    the student's ``P1_astar.py`` (:func:`.cell_feedback.trusted_record`):
+    the record of ``astar-kit nbgrader autograde`` for that very file, or a
+    grading made now, so each student costs one grading unless the kit
+    graded them.
+    """
+
+    display_data_priority = List(_DISPLAY_PRIORITY).tag(config=True)
+    visibility = Enum(VISIBILITIES, default_value="visible", help=(
+        "Hidden tests in the feedback: 'visible' shows their messages, as "
+        "`astar-kit grade` does by default; 'after_published' shows them "
+        "by name, points and pass/fail only, until you regenerate the "
+        "feedback with 'visible'.")).tag(config=True)
+
+    def preprocess(self, nb, resources):
+        # Imported here: the course config imports this module for every
+        # nbgrader command, and the feedback's pictures need matplotlib.
+        from nbgrader.coursedir import CourseDirectory
+
+        from . import cell_feedback
+
+        grading = resources["nbgrader"]
+        self._record, self._problem = cell_feedback.trusted_record(
+            CourseDirectory(parent=self), grading["assignment"], grading["student"])
+        if self._problem:
+            self.log.warning("%s, %s: the kit's cells are not explained: %s",
+                             grading["student"], grading["assignment"], self._problem)
+        self._notes = list(self._record.get("notes") or []) if self._record else []
+        return super().preprocess(nb, resources)
+
+    def preprocess_cell(self, cell, resources, cell_index):
+        from . import cell_feedback
+
+        kit_cell = _kit_cell(cell) if cell.cell_type == "code" else None
+        if kit_cell is None:
+            return cell, resources
+        output = cell_feedback.explanation(
+            self._record, kit_cell.stub, self.visibility,
+            cell.metadata["nbgrader"].get("score"), self._notes, self._problem)
+        self._notes = []  # the submission's notes go with the first kit cell only
+        outputs = cell.get("outputs", [])
+        at = next((i for i, o in enumerate(outputs) if o.output_type == "execute_result"),
+                  len(outputs))
+        cell.outputs = [*outputs[:at], output, *outputs[at:]]
         return cell, resources
 
 
