@@ -146,19 +146,19 @@ def refuse_to_grade(submission):
 def test_the_kits_record_of_the_same_file_is_used_without_grading(tmp_path, records):
     record = records["parent_not_updated"]
     coursedir = course_with(tmp_path, "pat", source_of("parent_not_updated"), record)
-    found, problem = cell_feedback.trusted_record(coursedir, ASSIGNMENT, "pat",
-                                                  grade=refuse_to_grade)
-    assert problem is None and found["tests"] == record["tests"]
+    found, origin = cell_feedback.trusted_record(coursedir, ASSIGNMENT, "pat",
+                                                 grade=refuse_to_grade)
+    assert origin == cell_feedback.KIT_RECORD and found["tests"] == record["tests"]
 
 
 def test_another_file_is_graded_afresh(tmp_path, records):
     stale = records["parent_not_updated"]  # the kit graded an earlier file
     coursedir = course_with(tmp_path, "pat", source_of("syntax_error"), stale)
     graded = []
-    found, problem = cell_feedback.trusted_record(
+    found, origin = cell_feedback.trusted_record(
         coursedir, ASSIGNMENT, "pat", grade=lambda s: graded.append(s) or records["syntax_error"])
     assert [s.path.read_text() for s in graded] == [source_of("syntax_error")]
-    assert problem is None and found["status"] == "syntax_error"
+    assert origin == cell_feedback.GRADED_NOW and found["status"] == "syntax_error"
 
 
 def test_no_module_or_a_failed_grader_gives_a_reason_not_a_record(tmp_path, records):

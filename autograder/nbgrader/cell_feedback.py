@@ -25,6 +25,7 @@ import atexit
 from collections.abc import Callable
 from functools import cache
 from pathlib import Path
+from typing import NamedTuple
 
 import nbformat
 
@@ -40,6 +41,8 @@ from .drivers import supplied_reason
 
 # Records whose tests say nothing about the submission: the grader failed.
 UNEXPLAINED = ("grader_error", "judge_budget")
+KIT_RECORD = "the record of astar-kit nbgrader autograde"
+GRADED_NOW = "a grading made now"
 Grader = Callable[[Submission], dict]
 
 
@@ -92,9 +95,25 @@ def grade_now(submission: Submission) -> dict:
     return record
 
 
+class Basis(NamedTuple):
+    """What a student's cells are explained with.
+
+    Attributes
+    ----------
+    record : dict or None
+        The grading record; None when there is none to use.
+    origin : str
+        Where it came from, for the instructor's log (``KIT_RECORD`` or
+        ``GRADED_NOW``), or why there is no record, in words for the student.
+    """
+
+    record: dict | None
+    origin: str
+
+
 def trusted_record(coursedir, assignment: str, student: str,
-                   grade: Grader = grade_now) -> tuple[dict | None, str | None]:
-    """Return the record to explain ``student``'s cells with, or None and why there is none.
+                   grade: Grader = grade_now) -> Basis:
+    """Return the grading to explain ``student``'s cells with, or why there is none.
 
     Parameters
     ----------
@@ -108,12 +127,14 @@ def trusted_record(coursedir, assignment: str, student: str,
     """
     path = submitted_module(coursedir, assignment, student)
     if path is None:
-        return None, f"no {SUBMISSION} of yours was found to explain"
+        return Basis(None, f"no {SUBMISSION} of yours was found to explain")
     submission = Submission(student, path, str(path), note=supplied_reason(path.parent))
-    record = kit_record(Path(coursedir.root), assignment, submission) or grade(submission)
+    record, origin = kit_record(Path(coursedir.root), assignment, submission), KIT_RECORD
+    if record is None:
+        record, origin = grade(submission), GRADED_NOW
     if record.get("status") in UNEXPLAINED:
-        return None, f"the grader could not explain it ({record.get('message', '')})"
-    return record, None
+        return Basis(None, f"the grader could not explain it ({record.get('message', '')})")
+    return Basis(record, origin)
 
 
 def score_note(record: dict, stub: str, score: float | None) -> str | None:
@@ -130,15 +151,15 @@ def score_note(record: dict, stub: str, score: float | None) -> str | None:
             "grading.")
 
 
-def explanation(record: dict | None, stub: str, visibility: str, score: float | None,
-                notes: list[str], problem: str | None = None) -> nbformat.NotebookNode:
+def explanation(basis: Basis, stub: str, visibility: str, score: float | None,
+                notes: list[str]) -> nbformat.NotebookNode:
     """Return the display output that explains the kit's cell of ``stub``.
 
     Parameters
     ----------
-    record : dict or None
-        The trusted record (:func:`trusted_record`); None to say only why
-        there is no explanation (``problem``).
+    basis : Basis
+        The trusted record (:func:`trusted_record`), or why there is none;
+        then the output says only that.
     stub : str
         The rubric group the cell grades.
     visibility : str
@@ -146,16 +167,14 @@ def explanation(record: dict | None, stub: str, visibility: str, score: float | 
     score : float or None
         The cell's score in the gradebook.
     notes : list of str
-        Notes on the whole submission, for the first of the kit's cells.
-    problem : str, optional
-        Why ``record`` is None.
+        Markdown notes on the whole submission, for the first of the kit's cells.
     """
-    if record is None:  # nothing to explain with: say why, and nothing else
-        record, notes = {"message": "", "tests": []}, [
-            *notes, f"The details of this cell are missing: {problem}."]
+    if basis.record is None:  # nothing to explain with: say why, and nothing else
+        record = {"message": "", "tests": []}
+        notes = [*notes, f"The details of this cell are missing: {basis.origin}."]
     else:
+        record = basis.record
         notes = [*notes, *filter(None, [score_note(record, stub, score)])]
-    html = stub_section(record, stub, visibility, notes)
     return nbformat.v4.new_output("display_data", data={
-        "text/html": html,
+        "text/html": stub_section(record, stub, visibility, notes),
         "text/plain": f"The kit's feedback on {stub}: open the HTML feedback to read it."})

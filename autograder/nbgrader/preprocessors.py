@@ -164,12 +164,15 @@ class KitFeedback(NbGraderPreprocessor):
         from . import cell_feedback
 
         grading = resources["nbgrader"]
-        self._record, self._problem = cell_feedback.trusted_record(
+        who = f"{grading['student']}, {grading['assignment']}"
+        self._basis = cell_feedback.trusted_record(
             CourseDirectory(parent=self), grading["assignment"], grading["student"])
-        if self._problem:
-            self.log.warning("%s, %s: the kit's cells are not explained: %s",
-                             grading["student"], grading["assignment"], self._problem)
-        self._notes = list(self._record.get("notes") or []) if self._record else []
+        record, origin = self._basis
+        if record is None:
+            self.log.warning("%s: the kit's cells are not explained: %s", who, origin)
+        else:
+            self.log.info("%s: the kit's cells explained from %s", who, origin)
+        self._notes = list(record.get("notes") or []) if record else []
         return super().preprocess(nb, resources)
 
     def preprocess_cell(self, cell, resources, cell_index):
@@ -178,9 +181,8 @@ class KitFeedback(NbGraderPreprocessor):
         kit_cell = _kit_cell(cell) if cell.cell_type == "code" else None
         if kit_cell is None:
             return cell, resources
-        output = cell_feedback.explanation(
-            self._record, kit_cell.stub, self.visibility,
-            cell.metadata["nbgrader"].get("score"), self._notes, self._problem)
+        output = cell_feedback.explanation(self._basis, kit_cell.stub, self.visibility,
+                                           cell.metadata["nbgrader"].get("score"), self._notes)
         self._notes = []  # the submission's notes go with the first kit cell only
         outputs = cell.get("outputs", [])
         at = next((i for i, o in enumerate(outputs) if o.output_type == "execute_result"),
