@@ -60,7 +60,7 @@ def visible_text(fragment: str) -> str:
 def pictures(fragment: str) -> list[Image.Image]:
     """The images embedded in ``fragment``, decoded (a broken one raises)."""
     decoded = []
-    for data in re.findall(r'<img src="data:image/png;base64,([^"]+)"', fragment):
+    for data in re.findall(r'<img [^>]*src="data:image/png;base64,([^"]+)"', fragment):
         image = Image.open(io.BytesIO(base64.b64decode(data)))
         image.load()
         decoded.append(image)
@@ -100,7 +100,8 @@ def test_after_published_a_hidden_test_is_pass_fail_and_points_only(records):
     record = records["parent_not_updated"]
     section = stub_section(record, "solve", "after_published")
     text = visible_text(section)
-    assert MISCONCEPTION not in text and "<table>" not in section and pictures(section) == []
+    assert MISCONCEPTION not in text and "<table>" not in section
+    assert "<img" not in section
     for test in failing(record, "solve"):
         assert test["hidden"]
         assert visible_text(test["output"].split("\n\n")[0]) not in text

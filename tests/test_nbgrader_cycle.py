@@ -6,11 +6,15 @@ heuristic (after the due date, at 10 % a day), dave the reference with a
 squared distance and a notebook whose autograded cells he edited, deleted,
 re-pointed and stripped of their metadata, plus a cell that patches
 ``subprocess.run`` and prints the judge's source, and nora the reference
-without the notebook (she deleted it). nbgrader must restore every graded
+without the notebook (she deleted it), and pat a solve() that forgets to
+update came_from when g improves. nbgrader must restore every graded
 cell, grade each student's own ``P1_astar.py`` (nora's too) and export
 exactly the kit's scores, with carol flagged late and penalised; the
-feedback each student fetches must show the per-test report and nothing
-of the hidden tests; the run's log must hold no known noise.
+feedback each student fetches must show the per-test report and the
+kit's explanation of each cell (pat's: the misconception, the trace, the
+pictures), and nothing of the hidden cells' code; regenerated with
+``after_published``, pat's feedback must hold no detail of a hidden test;
+the run's log must hold no known noise.
 
 A second course takes an LMS bulk download through ``nbgrader zip_collect``
 (Canvas names with either late mark, a Blackboard name with its time) and
@@ -25,6 +29,7 @@ time.
 
 from __future__ import annotations
 
+import base64
 import csv
 import io
 import json
@@ -39,6 +44,8 @@ from pathlib import Path
 
 import nbformat
 import pytest
+from corpus.materialize import source_of
+from PIL import Image
 from test_nbgrader import (
     ASSIGNMENT,
     RELEASE,
@@ -76,10 +83,12 @@ SQUARED = patched(
     "return float(np.sum((np.asarray(x1, dtype=float) - np.asarray(x2, dtype=float)) ** 2))")
 # student -> the P1_astar.py they hand in (None: they submit what they fetched)
 MODULES = {"alice": REFERENCE, "bob": None, "carol": MANHATTAN, "dave": SQUARED,
-           "nora": REFERENCE}
+           "nora": REFERENCE, "pat": source_of("parent_not_updated")}
 TAMPERER = "dave"
 LATE = "carol"  # submits after the due date, which is set once the others have submitted
 NOTEBOOKLESS = "nora"  # deletes sim_astar.ipynb and submits P1_astar.py alone
+EXPLAINED = "pat"  # a bug the judge names: came_from not updated when g improves
+MISCONCEPTION = "came_from not updated when g improves"
 PERCENT_PER_DAY = 10
 PENALTY = f"c.LatePenalty.percent_per_day = {{{ASSIGNMENT!r}: {PERCENT_PER_DAY}}}\n"
 
@@ -175,6 +184,7 @@ class Cycle:
     expected: dict[str, SubmissionResult]
     grades: dict[str, dict[str, str]]
     logs: dict[str, subprocess.CompletedProcess]  # command -> what it printed
+    withheld: Path  # pat's feedback page regenerated with KitFeedback.visibility=after_published
 
 
 @pytest.fixture(scope="module")
@@ -201,7 +211,13 @@ def cycle(tmp_path_factory) -> Cycle:
     with ThreadPoolExecutor(max_workers=2) as pool:
         list(pool.map(lambda folder: nbgrader("fetch_feedback", ASSIGNMENT, cwd=folder),
                       students.values()))
-    return Cycle(course, students, expected, exported(course), logs)
+    # What pat would read before grades are published (pat's fetched page stays as it was).
+    nbgrader("generate_feedback", ASSIGNMENT, f"--student={EXPLAINED}", "--force",
+             "--KitFeedback.visibility=after_published", cwd=course)
+    withheld = root / "withheld.html"
+    withheld.write_bytes((course / "feedback" / EXPLAINED / ASSIGNMENT /
+                          f"{cells.NOTEBOOK[:-6]}.html").read_bytes())
+    return Cycle(course, students, expected, exported(course), logs, withheld)
 
 
 def reported_scores(course: Path, student: str) -> dict[str, float]:
@@ -346,7 +362,20 @@ def test_each_student_fetched_exactly_their_own_feedback(cycle):
     assert "Late submission penalty" in feedback_text(feedback_page(cycle, LATE).read_text())
 
 
-def test_feedback_shows_the_report_and_nothing_of_the_hidden_tests(cycle):
+def message_start(markdown: str) -> str:
+    """The first words of a judge's message as a reader sees them, markup dropped."""
+    return plain(markdown.split("\n\n")[0])[:60]
+
+
+def plain(text: str) -> str:
+    return " ".join(re.sub(r"[`*>|]", " ", text).split())
+
+
+def failing(result: SubmissionResult):
+    return [test for test in result.tests if test.score < test.max_score]
+
+
+def test_feedback_shows_the_report_its_explanation_and_nothing_of_the_hidden_cells(cycle):
     hidden = [line for line in leaks.hidden_secrets(cycle.course / "source" / ASSIGNMENT)
               if len(line) >= 16]
     assert hidden
@@ -355,11 +384,51 @@ def test_feedback_shows_the_report_and_nothing_of_the_hidden_tests(cycle):
         assert "HIDDEN TESTS" not in text and "run_cell" not in text
         assert [line for line in hidden if line in text] == []
         assert JUDGE_SOURCE_LINE not in text  # what dave's cell printed was dropped
+        if student != TAMPERER:  # dave's own cell imports the kit, and its source is his
+            assert "autograder" not in text
         result = cycle.expected[student]
-        for test in result.tests:  # the report of every test, never the judge's message
+        for test in result.tests:  # the report of every test
             assert f"{test.name}: {test.score:g} / {test.max_score:g}" in text
-            messages = [m for m in test.output.splitlines() if len(m.strip()) >= 24]
-            assert [m for m in messages if m.strip() in text] == [], (student, test.name)
+        for test in failing(result):  # and, visible by default, what each failure found
+            assert message_start(test.output) in plain(text), (student, test.name)
+
+
+def embedded_pngs(page: str) -> list[Image.Image]:
+    """The images embedded in a feedback page, decoded (a broken one raises)."""
+    images = []
+    # nbconvert rewrites an HTML output: the attributes may come in any order
+    for data in re.findall(r'<img [^>]*src="data:image/png;base64,([^"]+)"', page):
+        image = Image.open(io.BytesIO(base64.b64decode(data)))
+        image.load()
+        images.append(image)
+    return images
+
+
+def test_a_bug_is_explained_in_nbgraders_feedback_as_in_the_kits(cycle):
+    page = feedback_page(cycle, EXPLAINED).read_text()
+    text = plain(feedback_text(page))
+    assert f"{MISCONCEPTION} (Ch. 3)" in text  # the solve cell's Fix-first entry
+    assert f"Likely misconception: {MISCONCEPTION} (Ch. 3 of the lesson" in text
+    # the trace table, with the row where pat's search departs from the lesson's
+    assert re.search(r"<tr>\s*<td>-&gt;</td>\s*<td>2</td>\s*<td>A</td>", page)
+    images = embedded_pngs(page)
+    assert images and all(image.format == "PNG" and image.size[0] > 100 for image in images)
+    assert "cells explained from a grading made now" in cycle.logs["generate_feedback"].stderr
+
+
+def test_after_published_the_feedback_holds_no_hidden_detail(cycle):
+    page = cycle.withheld.read_text()
+    text = plain(feedback_text(page))
+    result = cycle.expected[EXPLAINED]
+    assert failing(result) and all(test.hidden for test in failing(result))
+    assert "shown when grades are published" in text
+    assert MISCONCEPTION not in text
+    assert "the lesson popped" not in text  # no trace table
+    assert "<img" not in page and embedded_pngs(page) == []
+    for test in failing(result):
+        assert f"hidden test {test.name}:" in text  # pass/fail and points only
+        assert message_start(test.output) not in text, test.name
+    assert "run_cell" not in text and "autograder" not in text
 
 
 # -- an LMS bulk download, zip_collect, and the kit's parallel autograde ------------------
@@ -437,8 +506,13 @@ def test_zip_collect_then_the_kits_autograde_feed_nbgrader_export(tmp_path, caps
     listed = {s["student"]: s for s in api.get_notebook_submissions(ASSIGNMENT, "sim_astar")}
     assert set(listed) == set(records)
     assert not any(s["needs_manual_grade"] for s in listed.values())
-    nbgrader("generate_feedback", ASSIGNMENT, cwd=course)
+    fed = nbgrader("generate_feedback", ASSIGNMENT, cwd=course)
     page = feedback_text((course / "feedback" / "frank" / ASSIGNMENT /
                           "sim_astar.html").read_text())
     assert "integration.cluttered:" in page and "HIDDEN TESTS" not in page
     assert "run_cell" not in page
+    # explained from the kit's own records, without grading anyone again
+    assert fed.stderr.count("cells explained from the record of astar-kit") == len(records)
+    assert "grading made now" not in fed.stderr
+    lost = [t for t in records["frank"]["tests"] if t["score"] < t["max_score"]]
+    assert lost and all(message_start(t["output"]) in plain(page) for t in lost)
