@@ -5,8 +5,9 @@ student's feedback, so its format is fixed and parsed back strictly:
 :func:`render` writes it (in the cell's grading process), :func:`sanitize`
 keeps only the lines that parse, rebuilt from their numbers and the rubric's
 names (in the feedback preprocessor). Nothing else can travel this way:
-not the judge's messages, which describe the hidden cases, and not text a
-notebook cell slipped into the output.
+not the judge's messages, and not text a notebook cell slipped into the
+output. The messages reach the feedback by another road, rendered from a
+grading the instructor's process trusts (:mod:`.cell_feedback`).
 
 Example::
 
