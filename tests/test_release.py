@@ -435,7 +435,26 @@ def test_a_solution_pasted_into_another_file_is_refused(tmp_path, capsys):
         handle.write(f"\n# an old attempt: {line}\n")  # commented out, still a leak
     assert run_release("--source", str(source), "--out", str(tmp_path / "out"),
                        "--resources", str(tmp_path / "res")) == 2
-    assert "utils.py" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert re.search(r"utils\.py: line \d+: a line of the reference solution, .*np\.linalg"
+                     r"\.norm.*, would ship to students", err), err
+
+
+def test_a_marker_in_a_notebook_output_is_refused(tmp_path, capsys):
+    # The same scanner as nbgrader's verify-release: a notebook is read cell by
+    # cell, outputs included, where the JSON would hide a marker.
+    source = tmp_path / "solutions"
+    shutil.copytree(SOLUTIONS, source, ignore=shutil.ignore_patterns(*CACHES))
+    notebook = json.loads((source / "sim_astar.ipynb").read_text())
+    cell = next(c for c in notebook["cells"] if c["cell_type"] == "code")
+    cell["outputs"] = [{"output_type": "stream", "name": "stdout",
+                        "text": ["### begin  hidden tests\n"]}]
+    (source / "sim_astar.ipynb").write_text(json.dumps(notebook))
+    assert run_release("--source", str(source), "--out", str(tmp_path / "out"),
+                       "--resources", str(tmp_path / "res")) == 2
+    assert re.search(r"sim_astar\.ipynb: cell \d+ output: a solution marker",
+                     capsys.readouterr().err)
+    assert not (tmp_path / "out").exists()
 
 
 def test_building_into_the_master_copy_is_refused(tmp_path, capsys):

@@ -23,7 +23,6 @@ Outputs
 
 from __future__ import annotations
 
-import json
 import os
 import tempfile
 from dataclasses import dataclass
@@ -31,7 +30,7 @@ from pathlib import Path
 
 from autograder.assignment import CALL_STUBS, FILENAME, STUBS
 
-from . import lesson_page, markers
+from . import leaks, lesson_page, markers
 
 STUBBED = FILENAME
 HELPERS = "utils.py"
@@ -44,7 +43,6 @@ CANONICAL = CALL_STUBS
 IGNORED_DIRS = frozenset({"__pycache__"})
 IGNORED_SUFFIXES = (".pyc", ".pyo")
 # Solution lines at least this long are looked for inside other lines as well.
-LEAK_MIN_LENGTH = 16
 
 
 class ReleaseError(Exception):
@@ -186,41 +184,14 @@ def _require_the_four_stubs(reference: str, name: str) -> None:
 
 
 def _reject_leaks(plan: Plan, secret: set[str]) -> None:
-    """Raise ReleaseError if a planned file holds a marker or a solution line.
-
-    A solution line counts wherever it appears in a line, so that a
-    commented-out or quoted solution is caught too; short lines (``continue``)
-    only count as a whole line, since as words they are everywhere.
-    """
-    long_lines = [line for line in secret if len(line) >= LEAK_MIN_LENGTH]
-    for path, content in plan.items():
-        for number, line in enumerate(release_lines(path, content), start=1):
-            if markers.BEGIN in line or markers.END in line:
-                raise ReleaseError(f"{path}:{number}: a solution marker would ship to students")
-            if line.strip() in secret or any(text in line for text in long_lines):
-                raise ReleaseError(f"{path}:{number}: a line of the reference solution would "
-                                   f"ship to students: {line.strip()!r}")
-
-
-def release_lines(path: Path, content: bytes) -> list[str]:
-    """Return the text lines a student would read in a release file.
-
-    A notebook's lines are those of its cells (the JSON escapes them, so the
-    raw file would hide a pasted solution); a binary file has none.
-    """
-    try:
-        text = content.decode("utf-8")
-    except UnicodeDecodeError:
-        return []
-    if path.suffix == ".ipynb":
-        cells = json.loads(text).get("cells", [])
-        text = "\n".join(_cell_text(cell) for cell in cells)
-    return markers.split_lines(text)
-
-
-def _cell_text(cell: dict) -> str:
-    source = cell.get("source", "")
-    return source if isinstance(source, str) else "".join(source)
+    """Raise ReleaseError if a planned file holds a marker or a solution line."""
+    files = {str(path): content for path, content in plan.items()}
+    found = leaks.scan(files, leaks.Secrets(frozenset(secret)))
+    if found:
+        leak = found[0]
+        what = ("a solution marker" if leak.kind == "marker"
+                else f"a line of the reference solution, {leak.text!r},")
+        raise ReleaseError(f"{leak.path}: {leak.where}: {what} would ship to students")
 
 
 def stale_outputs(plan: Plan, layout: Layout) -> list[str]:

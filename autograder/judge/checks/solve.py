@@ -343,8 +343,11 @@ def _check_path_order(witnesses, observations):
                           "to x_goal.")
         judged += 1
     if not judged:
+        # The same cause as on the witness worlds' own tests, when they show one.
+        cause = next((v.misconception for v in map(solve_blocked, observations)
+                      if v is not None and v.misconception), None)
         return failed(f"solve() returned no path on the {len(witnesses)} worlds this test "
-                      "reads, so the order of a path could not be judged.")
+                      "reads, so the order of a path could not be judged.").naming(cause)
     return passed(f"The path runs from x_init to x_goal on all {judged} worlds.")
 
 
