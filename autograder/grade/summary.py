@@ -49,7 +49,7 @@ def class_summary(records: list[dict], out: Path | None = None) -> dict:
     }
 
 
-def missing_layers(records: list[dict]) -> dict[str, int]:
+def missing_layer_counts(records: list[dict]) -> dict[str, int]:
     """Each sandbox layer missing from some grading, with how many students lacked it."""
     counts: dict[str, int] = {}
     for record in records:
@@ -61,7 +61,7 @@ def missing_layers(records: list[dict]) -> dict[str, int]:
 def sandbox_warning(records: list[dict]) -> str | None:
     """The batch's one line about missing sandbox layers (None: all were in force)."""
     graded = sum(1 for r in records if (r.get("sandbox") or {}).get("in_force") is not None)
-    return warning_line(missing_layers(records), graded)
+    return warning_line(missing_layer_counts(records), graded)
 
 
 def _stats(values: list[float]) -> dict | None:

@@ -8,6 +8,7 @@ canonical versions, and no process holds a canonical twin of its stub.
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cache
@@ -127,8 +128,12 @@ def _assemble(student: str, tests, outcomes: dict[str, RunOutcome]) -> Submissio
         results.append(_judge(test, outcome, load_error, gates.get(test.stub)))
         if outcome is not None and last_of_group[test.stub] == test.name:
             outcome.release()  # the group is judged: its observations are not kept
-    if not load_error:  # nothing ran: there is no stub to point at, no case to rerun
+    if not load_error:  # nothing ran: no candidate to settle
         _settle_integration_candidates(results, gates)
+    for result in results:  # the paragraph of the misconception as finally named
+        if result.misconception:
+            result.output += "\n\n" + describe(result.misconception)
+    if not load_error:  # nothing ran: there is no stub to point at, no case to rerun
         _point_integration_at_stubs(results)
         _add_rerun_snippets(tests, results)
     status, message = _status(load_error, outcomes, results)
@@ -160,13 +165,8 @@ def _settle_integration_candidates(results: list[TestResult], gates: dict) -> No
             kept = []
         else:
             kept = [c for c, stub in stubs.items() if stub in failing]
-        settled = (name_misconception(kept[0], record["evidence"]) if len(kept) == 1
-                   else record if len(kept) == 2 else None)
-        if settled is not record:
-            old = "\n\n" + describe(record)
-            result.output = result.output.replace(old, "\n\n" + describe(settled)
-                                                  if settled else "")
-            result.misconception = settled
+        result.misconception = (name_misconception(kept[0], record["evidence"])
+                                if len(kept) == 1 else record if len(kept) == 2 else None)
 
 
 def _add_rerun_snippets(tests, results: list[TestResult]) -> None:
@@ -183,13 +183,11 @@ def _point_integration_at_stubs(results: list[TestResult]) -> None:
     Integration runs the four stubs together, so a stub that is wrong alone
     is the first suspect; the sentence is added only when one is.
     """
-    failing = {}
-    for result in results:
-        if result.stub in CALL_GROUPS and result.score < result.max_score:
-            failing.setdefault(result.stub, []).append(result.name)
+    failing = Counter(r.stub for r in results
+                      if r.stub in CALL_GROUPS and r.score < r.max_score)
     if not failing:
         return
-    listed = ", ".join(f"`{stub}` ({len(names)} failing)" for stub, names in failing.items())
+    listed = ", ".join(f"`{stub}` ({count} failing)" for stub, count in failing.items())
     for result in results:
         if result.stub == "integration" and result.score < result.max_score:
             result.output += (f"\n\nIntegration runs all four of your stubs together, and "
@@ -228,10 +226,8 @@ def _judge(test: Test, outcome: RunOutcome | None, load_error: dict | None,
     else:
         verdict = _gated(_verdict(test, outcome), gate)
     score = round(test.points * max(0.0, min(1.0, verdict.fraction)), 4)
-    output = verdict.message
-    if verdict.misconception:
-        output += "\n\n" + describe(verdict.misconception)
-    return TestResult(test.name, test.stub, score, test.points, output, test.hidden,
+    # The misconception's paragraph is added by _assemble, once it is settled.
+    return TestResult(test.name, test.stub, score, test.points, verdict.message, test.hidden,
                       verdict.evidence, verdict.misconception)
 
 

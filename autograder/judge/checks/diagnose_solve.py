@@ -122,10 +122,10 @@ def from_step_costs(problem: Problem, snap: dict, own_distance: bool = False) ->
     student's own distance (integration) a distance that gives every move
     one length leaves the same trace, so both causes are named.
     """
-    g = {s: v for s, v in decode_labels(snap.get("g")).items() if isinstance(v, float)}
-    parent = decode_labels(snap.get("parent"))
-    routes = {s: _route_cost(problem, s, parent) for s in g if s != problem.start}
-    routes = {s: r for s, r in routes.items() if r is not None}
+    return _constant_step(problem, *labelled_routes(problem, snap), own_distance)
+
+
+def _constant_step(problem: Problem, g: dict, routes: dict, own_distance: bool) -> dict | None:
     if len(routes) < 2:
         return None
     first = next(iter(routes))
@@ -146,6 +146,28 @@ def from_step_costs(problem: Problem, snap: dict, own_distance: bool = False) ->
     return name("constant_step_cost", evidence)
 
 
+def _stale_parents(problem: Problem, g: dict, routes: dict) -> dict | None:
+    """parent_not_updated when came_from leads along a dearer route than g says."""
+    for s, (_, cost) in routes.items():
+        if cost > g[s] and not close(cost, g[s]):
+            return name("parent_not_updated", f"In your run g({problem.label(s) or fmt_state(s)})"
+                        f" = {g[s]:g}, but following came_from back to the start costs "
+                        f"{cost:g}.")
+    return None
+
+
+def labelled_routes(problem: Problem, snap: dict) -> tuple[dict, dict]:
+    """The g labels of ``snap``, and (moves, true cost) of each labelled state's parent route.
+
+    States whose parents do not lead back to the start along edges of the
+    world are left out of the routes.
+    """
+    g = {s: v for s, v in decode_labels(snap.get("g")).items() if isinstance(v, float)}
+    parent = decode_labels(snap.get("parent"))
+    routes = {s: _route_cost(problem, s, parent) for s in g if s != problem.start}
+    return g, {s: r for s, r in routes.items() if r is not None}
+
+
 def _route_cost(problem: Problem, s: State, parent: dict) -> tuple[int, float] | None:
     """(moves, true cost) of the route the parents give from the start to ``s``."""
     moves, cost, seen = 0, 0.0, {s}
@@ -159,27 +181,17 @@ def _route_cost(problem: Problem, s: State, parent: dict) -> tuple[int, float] |
     return (moves, cost) if moves else None
 
 
-def from_parents(problem: Problem, snap: dict) -> dict | None:
-    """parent_not_updated when came_from leads along a dearer route than g says."""
-    g = {s: v for s, v in decode_labels(snap.get("g")).items() if isinstance(v, float)}
-    parent = decode_labels(snap.get("parent"))
-    for s, label in g.items():
-        route = _route_cost(problem, s, parent) if s != problem.start else None
-        if route and route[1] > label and not close(route[1], label):
-            return name("parent_not_updated", f"In your run g({problem.label(s) or fmt_state(s)})"
-                        f" = {label:g}, but following came_from back to the start costs "
-                        f"{route[1]:g}.")
-    return None
-
-
 def from_run(problem: Problem, observation: dict, own_distance: bool = False) -> dict | None:
     """What the final labels of a run whose result was wrong show, if anything."""
     final = observation.get("final") if isinstance(observation.get("final"), dict) else {}
-    return (from_no_expansions(observation) or from_reexpansion(observation)
-            or from_step_costs(problem, final, own_distance)
+    named = from_no_expansions(observation) or from_reexpansion(observation)
+    if named:
+        return named
+    g, routes = labelled_routes(problem, final)
+    return (_constant_step(problem, g, routes, own_distance)
             # g from the student's own distance is not the judge's cost: no parent check then
-            or (None if own_distance else from_parents(problem, final))
-            or from_form(problem, decode_labels(final.get("g")), decode_labels(final.get("f"))))
+            or (None if own_distance else _stale_parents(problem, g, routes))
+            or from_form(problem, g, decode_labels(final.get("f"))))
 
 
 def from_replay(problem: Problem, observation: dict, run: Replay) -> dict | None:
