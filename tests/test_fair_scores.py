@@ -93,7 +93,7 @@ def _raising_check(observations):
 
 def test_a_check_that_raises_is_a_grader_error_not_the_students_failure(pool):
     good = next(t for t in all_tests() if t.name == "distance.fixed_pairs")
-    broken = RubricTest("distance.broken_check", "distance", 3, good.cases, _raising_check, "")
+    broken = RubricTest("distance.broken_check", "distance", good.cases, _raising_check, points=3)
     result = grade_source("ada", REFERENCE.read_bytes(), tests=(good, broken),
                           runner=pool.run)
     scores = {t.name: t.score for t in result.tests}
@@ -111,9 +111,9 @@ def test_a_check_that_raises_is_a_grader_error_not_the_students_failure(pool):
 
 
 def test_a_passing_check_is_not_a_grader_error(pool):
-    good = RubricTest("distance.fine", "distance", 1,
-                next(t for t in all_tests() if t.name == "distance.fixed_pairs").cases,
-                lambda observations: passed("fine"), "")
+    good = RubricTest("distance.fine", "distance",
+                      next(t for t in all_tests() if t.name == "distance.fixed_pairs").cases,
+                      lambda observations: passed("fine"), points=1)
     result = grade_source("ada", REFERENCE.read_bytes(), tests=(good,), runner=pool.run)
     assert result.status == "ok" and result.total == 1
 

@@ -74,15 +74,20 @@ def mechanism() -> list[str]:
     ]
 
 
+def worlds_of(test) -> list[str]:
+    """The worlds ``test``'s cases run in, in first-use order (hidden ones move per student)."""
+    return list(dict.fromkeys(case.world for case in test.cases))
+
+
 def table() -> str:
     """The rubric as a markdown table, grouped by stub."""
     lines = []
     for group in GROUPS:
         tests = [t for t in tests_in_force() if t.stub == group]
         lines += [f"### {group} ({sum(t.points for t in tests):g} points)", "",
-                  "| test | points | hidden | what it checks |", "|---|---|---|---|"]
-        lines += [f"| `{t.name}` | {t.points:g} | {'yes' if t.hidden else 'no'} | {t.summary} |"
-                  for t in tests]
+                  "| test | points | hidden | what it checks | worlds |", "|---|---|---|---|---|"]
+        lines += [f"| `{t.name}` | {t.points:g} | {'yes' if t.hidden else 'no'} | {t.summary} | "
+                  f"{', '.join(worlds_of(t))} |" for t in tests]
         lines.append("")
     return "\n".join(lines)
 

@@ -18,45 +18,18 @@ tests and ``integration.*`` (all four student stubs with the kit's given code).
 from __future__ import annotations
 
 import re
+import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 
 REFERENCE = Path(__file__).resolve().parents[2] / "solutions" / "P1_astar.py"
 
-# Rubric test name -> points.
-RUBRIC: dict[str, int] = {
-    "is_free.inside": 2,
-    "is_free.bounds_inclusive": 2,
-    "is_free.outside_bounds": 3,
-    "is_free.obstacle_interior": 3,
-    "is_free.margin_band": 2,
-    "is_free.next_to_obstacle": 1,
-    "is_free.own_start_goal": 2,
-    "distance.fixed_pairs": 4,
-    "distance.symmetric": 3,
-    "distance.zero_for_equal": 3,
-    "get_neighbors.open_space": 5,
-    "get_neighbors.obstacles_excluded": 4,
-    "get_neighbors.bounds_excluded": 4,
-    "get_neighbors.snapped_fine_grid": 3,
-    "get_neighbors.no_self_no_duplicates": 2,
-    "get_neighbors.returns_tuples": 2,
-    "solve.trace_dijkstra_5node": 5,
-    "solve.trace_astar_4x4": 5,
-    "solve.replay_8connected": 8,
-    "solve.heuristic_admissible": 4,
-    "solve.optimal_res_1": 2,
-    "solve.optimal_res_0.5": 2,
-    "solve.optimal_res_0.25": 2,
-    "solve.optimal_res_0.125": 2,
-    "solve.path_order": 3,
-    "solve.unreachable_goal": 4,
-    "solve.goal_blocked": 2,
-    "solve.start_is_goal": 2,
-    "solve.efficiency": 4,
-    "integration.hw2_simple": 5,
-    "integration.cluttered": 5,
-}
+# Rubric test name -> points, read from the kit's rubric table: the
+# predictions name the tests each variant fails, the table prices them, and
+# tests/test_grading_corpus.py holds the grader's scores to both.
+TABLE = Path(__file__).resolve().parents[2] / "autograder" / "judge" / "rubric.toml"
+RUBRIC: dict[str, float] = {name: entry["points"] for name, entry in
+                            tomllib.loads(TABLE.read_text())["tests"].items()}
 
 KINDS = ("bug", "correct", "broken")
 STUBS = ("is_free", "distance", "get_neighbors", "solve")

@@ -33,7 +33,7 @@ EQUAL_STATES = ((0, 0), (3, 4), (0.33, 0.47), (-2.5, 7.25))
 def _case(w: Worlds, name: str, pairs) -> Case:
     return Case(f"distance.{name}.case", GROUP, {
         "kind": "call", "method": "distance", "world": rect_spec(w[FREE_CHECKS]),
-        "calls": [[list(a), list(b)] for a, b in pairs]})
+        "calls": [[list(a), list(b)] for a, b in pairs]}, world=FREE_CHECKS.name)
 
 
 def _moved_pairs(w: Worlds, pairs):
@@ -145,12 +145,10 @@ def tests(w: Worlds) -> tuple[Test, ...]:
     forward = _case(w, "fixed_pairs", [(a, b) for a, b, _ in fixed])
     backward = _case(w, "reversed_pairs", [(b, a) for a, b, _ in fixed])
     return (
-        Test("distance.fixed_pairs", GROUP, 4, (forward,),
-             lambda observations: _check_fixed(fixed, observations),
-             "Euclidean length on fixed pairs, integer, diagonal and non-integer."),
-        Test("distance.symmetric", GROUP, 3, (forward, backward),
-             lambda observations: _check_symmetric(fixed, observations),
-             "distance(a, b) == distance(b, a)."),
-        Test("distance.zero_for_equal", GROUP, 3, (_case(w, "zero", [(x, x) for x in equal]),),
-             lambda observations: _check_zero(equal, observations), "distance(x, x) == 0."),
+        Test("distance.fixed_pairs", GROUP, (forward,),
+             lambda observations: _check_fixed(fixed, observations)),
+        Test("distance.symmetric", GROUP, (forward, backward),
+             lambda observations: _check_symmetric(fixed, observations)),
+        Test("distance.zero_for_equal", GROUP, (_case(w, "zero", [(x, x) for x in equal]),),
+             lambda observations: _check_zero(equal, observations)),
     )

@@ -9,22 +9,18 @@ from .solve import judge_optimal, solve_case
 GROUP = "integration"
 
 
-def _integration_test(name: str, world, summary: str) -> Test:
+def _integration_test(name: str, world) -> Test:
     case = solve_case(name, world, group=GROUP)
 
     def check(observations):
         return judge_optimal(observations[0], world, own_distance=True)
 
-    return Test(f"integration.{name}", GROUP, 5, (case,), check, summary)
+    return Test(f"integration.{name}", GROUP, (case,), check)
 
 
 def tests(w: Worlds) -> tuple[Test, ...]:
     """The integration tests, on the worlds where ``w`` puts them."""
     return (
-        _integration_test("hw2_simple", w[HW2_SIMPLE],
-                          "All four of your stubs find the optimal path in the HW2 simple "
-                          "environment."),
-        _integration_test("cluttered", w[INTEGRATION_CLUTTERED],
-                          "All four of your stubs find the optimal path in a cluttered world "
-                          "at resolution 0.25."),
+        _integration_test("hw2_simple", w[HW2_SIMPLE]),
+        _integration_test("cluttered", w[INTEGRATION_CLUTTERED]),
     )

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from ..misconceptions import name as name_misconception
 from ..problems import rect_spec
-from ..rubric import Case, Test
+from ..rubric import Case, Test, summary_of
 from ..verdict import failed, passed
 from ..worlds import FREE_CHECKS, OWN_ENDS, Worlds
 from .common import fmt_state, fmt_value, listing, not_run, raised_message
@@ -17,9 +17,8 @@ from .common import fmt_state, fmt_value, listing, not_run, raised_message
 GROUP = "is_free"
 
 
-def _points_test(w: Worlds, name: str, points: float, states: tuple, expected: bool,
-                 summary: str, why: str, misconception: str | None = None,
-                 controls: tuple = ()) -> Test:
+def _points_test(w: Worlds, name: str, states: tuple, expected: bool, why: str,
+                 misconception: str | None = None, controls: tuple = ()) -> Test:
     """A test of is_free on ``states``, all expected to be ``expected``.
 
     The states are given in FREE_CHECKS's own frame and asked where ``w``
@@ -28,11 +27,13 @@ def _points_test(w: Worlds, name: str, points: float, states: tuple, expected: b
     ``(state, expected)`` pairs) comes back right: then the run shows that
     one rule is missing, not a slip and not a broader failure.
     """
+    summary = summary_of(f"is_free.{name}")
     states = tuple(w.move(FREE_CHECKS, s) for s in states)
     controls = tuple((w.move(FREE_CHECKS, c), truth) for c, truth in controls)
     case = Case(f"{name}.case", GROUP, {
         "kind": "call", "method": "is_free", "world": rect_spec(w[FREE_CHECKS]),
-        "calls": [[list(s)] for s in states + tuple(c for c, _ in controls)]})
+        "calls": [[list(s)] for s in states + tuple(c for c, _ in controls)]},
+        world=FREE_CHECKS.name)
 
     def check(observations):
         observation = observations[0]
@@ -62,7 +63,7 @@ def _points_test(w: Worlds, name: str, points: float, states: tuple, expected: b
             return verdict
         return passed(f"{summary} All {len(states)} states right.")
 
-    return Test(f"is_free.{name}", GROUP, points, (case,), check, summary)
+    return Test(f"is_free.{name}", GROUP, (case,), check)
 
 
 # Each end of the planner is asked beside a twin: a state that is not free for
@@ -77,15 +78,13 @@ def _own_ends_case(w: Worlds, base) -> Case:
     calls = (world.start, world.goal, *(w.move(base, t) for t in OWN_END_TWINS[base.name]))
     return Case(f"is_free.{world.name}.case", GROUP, {
         "kind": "call", "method": "is_free", "world": rect_spec(world),
-        "calls": [[list(s)] for s in calls]})
+        "calls": [[list(s)] for s in calls]}, world=base.name)
 
 
 def _own_ends_test(w: Worlds) -> Test:
-    return Test("is_free.own_start_goal", GROUP, 2,
+    return Test("is_free.own_start_goal", GROUP,
                 tuple(_own_ends_case(w, base) for base in OWN_ENDS),
-                lambda observations: _check_own_ends(w, observations),
-                "x_init and x_goal are judged like any other state: not free inside an "
-                "obstacle or outside the bounds.")
+                lambda observations: _check_own_ends(w, observations))
 
 
 def _check_own_ends(w: Worlds, observations):
@@ -124,37 +123,31 @@ def tests(w: Worlds) -> tuple[Test, ...]:
     """The tests of is_free, with the worlds where ``w`` puts them."""
     return (
         _points_test(
-            w, "inside", 2, ((1, 1), (6, 2), (9.5, 7.5), (2.5, 6.0), (6.0, 7.0), (8.6, 0.5)), True,
-            "Free states well inside the bounds and away from obstacles are free.",
+            w, "inside", ((1, 1), (6, 2), (9.5, 7.5), (2.5, 6.0), (6.0, 7.0), (8.6, 0.5)), True,
             "These states are inside the state space and outside every obstacle."),
         _points_test(
-            w, "bounds_inclusive", 2,
+            w, "bounds_inclusive",
             ((0, 0), (10, 0), (0, 8), (10, 8), (0, 4), (10, 4), (5, 0), (5, 8)), True,
-            "States exactly on the boundary of the state space are free.",
             "The bounds are inclusive: `statespace_lo <= x <= statespace_hi` on each axis "
             "(Ch. 1: the free space includes its boundary here).", "exclusive_bounds"),
         _points_test(
-            w, "outside_bounds", 3,
+            w, "outside_bounds",
             ((-0.01, 4), (10.01, 4), (5, -0.01), (5, 8.01), (-3, -3), (20, 4), (5, 100),
              (10.01, 8.01)), False,
-            "States outside the state space are not free.",
             "A state beyond either bound on either axis is not in the free space, even where "
             "no obstacle is (Ch. 1: C_free is part of the map).", "bounds_ignored"),
         _points_test(
-            w, "obstacle_interior", 3, ((4, 4), (3, 3), (5, 5), (7.5, 3.5), (7, 1), (8, 6)), False,
-            "States inside or on the edge of an obstacle are not free.",
+            w, "obstacle_interior", ((4, 4), (3, 3), (5, 5), (7.5, 3.5), (7, 1), (8, 6)), False,
             "Use `self.occupancy.is_free(x)`: it knows the obstacles.", "obstacles_ignored"),
         _points_test(
-            w, "margin_band", 2,
+            w, "margin_band",
             ((2.95, 4), (5.05, 4), (4, 2.95), (4, 5.05), (6.95, 3), (7.5, 6.05)), False,
-            "States within the 1% safety margin around an obstacle are not free.",
             "Each obstacle is grown by 1% of the world's width (x) and height (y), as "
             "`DetOccupancyGrid2D.is_free` does; use it rather than your own rectangle test.",
             "margin_ignored", controls=(((4, 4), False), ((7.5, 3.5), False))),
         _points_test(
-            w, "next_to_obstacle", 1,
+            w, "next_to_obstacle",
             ((2.85, 4), (5.15, 4), (4, 2.9), (4, 5.1), (6.85, 3), (8.15, 3)), True,
-            "Free states just outside an obstacle's margin are free.",
             "The margin is 1% of the world's size, no more: these states are clear of it."),
         _own_ends_test(w),
     )

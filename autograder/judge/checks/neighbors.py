@@ -10,7 +10,7 @@ from collections import Counter
 
 from ..misconceptions import name as name_misconception
 from ..problems import rect_spec
-from ..rubric import Case, Test
+from ..rubric import Case, Test, summary_of
 from ..verdict import failed, passed
 from ..worlds import FINE_GRID, NEIGHBOR_CHECKS, Worlds
 from .common import fmt_state, listing, not_run, raised_message
@@ -34,7 +34,7 @@ def _around(world, x, steps) -> list[tuple[float, float]]:
 def _case(name: str, world, states) -> Case:
     return Case(f"get_neighbors.{name}.case", GROUP, {
         "kind": "call", "method": "get_neighbors", "world": rect_spec(world),
-        "calls": [[list(x)] for x in states]})
+        "calls": [[list(x)] for x in states]}, world=world.name)
 
 
 def _returned(observation, states):
@@ -53,13 +53,17 @@ def _returned(observation, states):
         yield x, [tuple(s) for s in value], None
 
 
-def _neighbor_test(name, points, world, states, summary, judge_call, diagnose=None) -> Test:
+def _neighbor_test(name, world, states, judge_call, diagnose=None, where="") -> Test:
     """A test that applies ``judge_call(world, x, returned) -> list[str]`` to each call.
+
+    Its messages open with the table's summary, then ``where`` (what of the
+    world the student needs to know, as this submission's world lies).
 
     ``diagnose(world, calls) -> misconception | None`` looks at every
     ``(x, returned)`` pair of a failed test for a misconception's signature.
     """
     case = _case(name, world, states)
+    summary = " ".join(filter(None, (summary_of(f"get_neighbors.{name}"), where)))
 
     def check(observations):
         observation = observations[0]
@@ -77,7 +81,7 @@ def _neighbor_test(name, points, world, states, summary, judge_call, diagnose=No
             return verdict
         return passed(summary)
 
-    return Test(f"get_neighbors.{name}", GROUP, points, (case,), check, summary)
+    return Test(f"get_neighbors.{name}", GROUP, (case,), check)
 
 
 def _all_eight(world, x, returned) -> list[str]:
@@ -240,22 +244,15 @@ def tests(w: Worlds) -> tuple[Test, ...]:
 
     fine_states = tuple(_grid_state(fine, i, j) for i, j in FINE_INDICES)
     return (
-        _neighbor_test("open_space", 5, grid, at(*OPEN_SPACE),
-                       "In open space a state has exactly its 8 neighbours.", _all_eight,
-                       _four_connected),
-        _neighbor_test("obstacles_excluded", 4, grid, at((2, 3), (5, 4), (2, 2)),
-                       "Next to an obstacle only the free neighbours are returned.",
-                       _no_unfree, _unfree),
-        _neighbor_test("bounds_excluded", 4, grid, at((0, 0), (6, 6), (0, 3), (3, 6)),
-                       "At the edges of the state space no neighbour lies outside it.",
-                       _in_bounds, _unfree),
-        _neighbor_test("snapped_fine_grid", 3, fine, fine_states,
-                       f"At resolution 0.1 with the grid anchored at {fmt_state(fine.start)}, "
-                       "every neighbour is exactly a grid state.", _snapped, _off_grid),
-        _neighbor_test("no_self_no_duplicates", 2, grid, at((1, 1), (2, 3), (0, 0)),
-                       "A state is never its own neighbour and no neighbour is listed twice.",
+        _neighbor_test("open_space", grid, at(*OPEN_SPACE), _all_eight, _four_connected),
+        _neighbor_test("obstacles_excluded", grid, at((2, 3), (5, 4), (2, 2)), _no_unfree,
+                       _unfree),
+        _neighbor_test("bounds_excluded", grid, at((0, 0), (6, 6), (0, 3), (3, 6)), _in_bounds,
+                       _unfree),
+        _neighbor_test("snapped_fine_grid", fine, fine_states, _snapped, _off_grid,
+                       where=f"Here the grid is anchored at {fmt_state(fine.start)}."),
+        _neighbor_test("no_self_no_duplicates", grid, at((1, 1), (2, 3), (0, 0)),
                        _no_self_no_duplicates, _itself),
-        Test("get_neighbors.returns_tuples", GROUP, 2,
-             (_case("open_space", grid, at(*OPEN_SPACE)),), _check_tuples,
-             "get_neighbors returns a list of tuples, as the handout asks."),
+        Test("get_neighbors.returns_tuples", GROUP,
+             (_case("open_space", grid, at(*OPEN_SPACE)),), _check_tuples),
     )

@@ -16,7 +16,7 @@ from ..misconceptions import name as name_misconception
 from ..paths import SLIPS, check_path, decode_path, route_of
 from ..problems import Problem, graph_problem, grid4_problem, rect_problem
 from ..replay import close, decode_labels, replay
-from ..rubric import Case, Test
+from ..rubric import Case, Test, summary_of
 from ..verdict import Verdict, failed, passed
 from ..worlds import (
     EFFICIENCY,
@@ -82,7 +82,8 @@ def solve_case(name: str, world, record: str = "light", group: str = GROUP,
     reachable = problem.oracle is None or problem.oracle.optimal_cost() is not None
     return Case(f"{group}.{name}.case", group, {
         "kind": "solve", "record": record, "max_expansions": 3 * states + 20,
-        **problem.case_fields()}, budget=budget, facts={"reachable": reachable})
+        **problem.case_fields()}, budget=budget, facts={"reachable": reachable},
+        world=world.name)
 
 
 # -- the lesson's traces ------------------------------------------------------
@@ -91,9 +92,10 @@ def solve_case(name: str, world, record: str = "light", group: str = GROUP,
 LABEL_KINDS = ("wrong_g", "wrong_f", "wrong_parent", "missing_label")
 
 
-def _trace_test(name: str, points: float, world, lesson_rows, cost: float, show_h: bool,
-                summary: str, algorithm: str) -> Test:
+def _trace_test(name: str, world, lesson_rows, cost: float, show_h: bool,
+                algorithm: str) -> Test:
     case = solve_case(name, world, record="full")
+    summary = summary_of(f"solve.{name}")
 
     def check(observations):
         observation, problem = observations[0], problem_of(world)
@@ -116,7 +118,7 @@ def _trace_test(name: str, points: float, world, lesson_rows, cost: float, show_
         return passed(f"{summary} {same}{return_note(observation)}\n\n{rendered}",
                       replay=run.kind, step=run.step)
 
-    return Test(f"solve.{name}", GROUP, points, (case,), check, summary)
+    return Test(f"solve.{name}", GROUP, (case,), check)
 
 
 # -- replay and heuristic on an 8-connected world --------------------------------
@@ -216,8 +218,7 @@ def _optimal_test(world) -> Test:
     def check(observations):
         return judge_optimal(observations[0], world)
 
-    return Test(f"solve.optimal_res_{resolution:g}", GROUP, 2, (case,), check,
-                f"Optimal path on a cluttered world at resolution {resolution:g}.")
+    return Test(f"solve.optimal_res_{resolution:g}", GROUP, (case,), check)
 
 
 def judge_optimal(observation: dict, world, own_distance: bool = False):
@@ -437,43 +438,30 @@ def tests(w: Worlds) -> tuple[Test, ...]:
     witnesses = tuple(w[world] for world in WITNESSES)
     replay_world, heuristic_world = w[REPLAY_8], w[OPTIMAL[1.0]]
     return (
-        _trace_test("trace_dijkstra_5node", 5, lesson.DIJKSTRA_WORLD,
-                    tables.dijkstra_lesson_rows, lesson.DIJKSTRA_COST, show_h=False,
-                    summary="The lesson's 5-node graph with h = 0 (Ch. 3) is a legal Dijkstra "
-                            "run with path S-A-B-C-G of cost 8.",
+        _trace_test("trace_dijkstra_5node", lesson.DIJKSTRA_WORLD, tables.dijkstra_lesson_rows,
+                    lesson.DIJKSTRA_COST, show_h=False,
                     algorithm="Dijkstra's algorithm (A* with h = 0)"),
-        _trace_test("trace_astar_4x4", 5, lesson.ASTAR_WORLD, tables.astar_lesson_rows,
-                    lesson.ASTAR_COST, show_h=True,
-                    summary="The lesson's 4x4 grid, 4-connected with Manhattan h (Ch. 5), is a "
-                            "legal A* run with a path of cost 6.", algorithm="A*"),
-        Test("solve.replay_8connected", GROUP, 8,
+        _trace_test("trace_astar_4x4", lesson.ASTAR_WORLD, tables.astar_lesson_rows,
+                    lesson.ASTAR_COST, show_h=True, algorithm="A*"),
+        Test("solve.replay_8connected", GROUP,
              (solve_case("replay_8connected", replay_world, record="full"),),
-             partial(_check_replay, replay_world),
-             "On a small 8-connected world every pop has the lowest f and every g, f and "
-             "parent label is right after every step."),
-        Test("solve.heuristic_admissible", GROUP, 4,
+             partial(_check_replay, replay_world)),
+        Test("solve.heuristic_admissible", GROUP,
              (solve_case("optimal_res_1", heuristic_world),),
-             partial(_check_heuristic, heuristic_world),
-             "The heuristic read from the labels (h = f - g) is admissible and consistent."),
+             partial(_check_heuristic, heuristic_world)),
         *(_optimal_test(w[OPTIMAL[res]]) for res in (1.0, 0.5, 0.25, 0.125)),
-        Test("solve.path_order", GROUP, 3, _witness_cases(witnesses),
-             partial(_check_path_order, witnesses),
-             "`path` runs from x_init to x_goal, both included."),
-        Test("solve.unreachable_goal", GROUP, 4,
+        Test("solve.path_order", GROUP, _witness_cases(witnesses),
+             partial(_check_path_order, witnesses)),
+        Test("solve.unreachable_goal", GROUP,
              (solve_case("walled_off", w[WALLED_OFF]), *_witness_cases(witnesses)),
-             partial(_check_unreachable, witnesses),
-             "A walled-off goal: returns False, path stays None, no exception, within the "
-             "time budget."),
-        Test("solve.goal_blocked", GROUP, 2,
+             partial(_check_unreachable, witnesses)),
+        Test("solve.goal_blocked", GROUP,
              (solve_case("goal_in_obstacle", w[GOAL_IN_OBSTACLE]),
               solve_case("goal_out_of_bounds", w[GOAL_OUT_OF_BOUNDS]),
               *_witness_cases(witnesses)),
-             partial(_check_goal_blocked, witnesses),
-             "A goal inside an obstacle or outside the bounds: returns False."),
-        Test("solve.start_is_goal", GROUP, 2, (solve_case("start_is_goal", w[START_IS_GOAL]),),
-             partial(_check_start_is_goal, w[START_IS_GOAL]),
-             "x_init == x_goal gives True and path [x_init]."),
-        Test("solve.efficiency", GROUP, 4, (solve_case("optimal_res_0.25", w[EFFICIENCY]),),
-             partial(_check_efficiency, w[EFFICIENCY]),
-             "No more expansions than Dijkstra's bound, no state expanded twice."),
+             partial(_check_goal_blocked, witnesses)),
+        Test("solve.start_is_goal", GROUP, (solve_case("start_is_goal", w[START_IS_GOAL]),),
+             partial(_check_start_is_goal, w[START_IS_GOAL])),
+        Test("solve.efficiency", GROUP, (solve_case("optimal_res_0.25", w[EFFICIENCY]),),
+             partial(_check_efficiency, w[EFFICIENCY])),
     )
