@@ -5,6 +5,8 @@ This command grades what matters, each ``submitted/<student>/<assignment>/
 P1_astar.py``, with the kit's batch grader (parallel, sandboxed, resumable),
 then hands the scores to nbgrader, in steps:
 
+0. :func:`use_course_rubric`: the course's ``rubric.toml`` in force, and
+   the source notebook's graded cells checked against it;
 1. :func:`find_submissions`: one Submission per student folder of the
    assignment (a folder without ``P1_astar.py`` still gets a row, at 0),
    noting a notebook the course config supplied (:mod:`.drivers`) and how
@@ -32,10 +34,11 @@ from pathlib import Path
 import nbformat
 
 from . import summary
-from .cells import NOTEBOOK, cell_of
+from .cells import COURSE_RUBRIC, NOTEBOOK, cell_of, stale_cells
 from .drivers import supplied_reason
 from .gradebook import (
     GradebookEntry,
+    GradebookError,
     course_directory,
     gradebook_entries,
     open_gradebook,
@@ -85,6 +88,38 @@ def submission_folders(coursedir, assignment: str) -> dict[str, Path]:
     folders = {student: Path(coursedir.format_path(coursedir.submitted_directory, student,
                                                    assignment)) for student in students}
     return {student: folder for student, folder in folders.items() if folder.is_dir()}
+
+
+def use_course_rubric(coursedir, assignment: str) -> None:
+    """Grade with the course's ``rubric.toml`` if it has one, and check its cells agree.
+
+    Raises
+    ------
+    GradebookError
+        If the rubric file cannot be used, or the source notebook's graded
+        cells were written under another rubric (their points would not be
+        the kit's).
+    """
+    from autograder.judge.rubric_file import RubricError, use_rubric
+
+    rubric = Path(coursedir.root) / COURSE_RUBRIC
+    if rubric.is_file():
+        try:
+            use_rubric(rubric)
+        except RubricError as error:
+            raise GradebookError(str(error)) from None
+    source = Path(coursedir.format_path(coursedir.source_directory, ".", assignment)) / NOTEBOOK
+    if not source.is_file():
+        return
+    stale = stale_cells(nbformat.read(source, as_version=4))
+    if stale:
+        which = str(rubric) if rubric.is_file() else \
+            f"the kit's rubric (the course has no {COURSE_RUBRIC})"
+        raise GradebookError(
+            f"the graded cells of {source} were not written with {which}: "
+            f"{'; '.join(stale)}. Rewrite them with `astar-kit nbgrader init --force"
+            f"{' --rubric ' + str(rubric) if rubric.is_file() else ''}`, then `nbgrader "
+            f"generate_assignment {assignment} --force`")
 
 
 def find_submissions(coursedir, assignment: str, late: dict | None = None) -> list:
@@ -169,13 +204,15 @@ def autograde(course_dir: Path, assignment: str, jobs: int, force: bool = False,
     Raises
     ------
     GradebookError
-        Before anything is graded, if the gradebook cannot take the scores.
+        Before anything is graded, if the gradebook cannot take the scores
+        or the course's rubric cannot be used.
     """
     from autograder.grade.batch import run_batch
     from autograder.grade.report import write_summary
 
     coursedir = course_directory(course_dir)
     root = Path(coursedir.root)
+    use_course_rubric(coursedir, assignment)
     require_assignment(root, assignment)
     submissions = find_submissions(coursedir, assignment, read_lateness(coursedir, assignment))
     out = root / OUTPUT / assignment

@@ -5,26 +5,33 @@ is a group (one stub, or ``integration``), run in its own fresh probe
 processes; a cell per test would start 28 such runs per student instead of
 5 and make ``nbgrader autograde`` about five times slower, for the same
 points. Each cell's points are exactly the sum of its tests' points in the
-rubric (``docs/rubric.md``), its report lists every test with its score,
-and the kit's own records (``astar-kit nbgrader autograde``) keep the
-per-test detail.
+rubric in force when the course was written (the kit's, or the course's
+``rubric.toml``: ``astar-kit nbgrader init --rubric``); the cell carries its
+tests and their points to the judge, so what it grades is what its
+metadata says it is worth. Its report lists every test with its score, and
+the kit's own records (``astar-kit nbgrader autograde``) keep the per-test
+detail.
 """
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
-from functools import lru_cache
 
 import nbformat
 
 from autograder.assignment import FILENAME
-from autograder.judge.rubric import GROUPS, all_tests
+from autograder.judge.rubric import GROUPS
+from autograder.judge.rubric_file import tests_in_force
 from autograder.sandbox.limits import Limits
 
 from .templating import render
 
 NOTEBOOK = "sim_astar.ipynb"
 SUBMISSION = FILENAME
+# An instructor's rubric file, copied into the course by `init --rubric`;
+# the course's config puts it in force for nbgrader's commands.
+COURSE_RUBRIC = "rubric.toml"
 GRADE_ID_PREFIX = "astar_"
 # The judge of one stub finishes within the submission's run budget plus
 # its load budget; the cell's own timeout leaves a margin for the
@@ -51,11 +58,19 @@ class GradeCell:
         The sum of the points of the group's tests.
     tests : tuple of str
         The names of the group's tests, in rubric order.
+    weights : tuple of float
+        Each test's points, in the same order.
     """
 
     stub: str
     points: float
     tests: tuple[str, ...]
+    weights: tuple[float, ...] = ()
+
+    @property
+    def weights_text(self) -> str:
+        """The cell's tests and points as JSON: the judge's WEIGHTS argument (run_cell)."""
+        return json.dumps(dict(zip(self.tests, self.weights, strict=True)), sort_keys=True)
 
     @property
     def label(self) -> str:
@@ -70,22 +85,36 @@ class GradeCell:
         return GRADE_ID_PREFIX + self.stub
 
 
-@lru_cache(maxsize=1)
-def grade_cells() -> tuple[GradeCell, ...]:
-    """Return the autograded cells, in the order of the rubric's groups."""
-    tests = all_tests()
+def grade_cells(tests=None) -> tuple[GradeCell, ...]:
+    """Return the autograded cells of ``tests`` (default: the rubric in force), by group."""
+    tests = tests_in_force() if tests is None else tests
     cells = []
     for group in GROUPS:
         mine = [test for test in tests if test.stub == group]
         if mine:
             cells.append(GradeCell(group, float(sum(test.points for test in mine)),
-                                   tuple(test.name for test in mine)))
+                                   tuple(test.name for test in mine),
+                                   tuple(test.points for test in mine)))
     return tuple(cells)
 
 
 def cell_of(grade_id: str) -> GradeCell | None:
     """Return the autograded cell with ``grade_id``, or None if it is not one of the kit's."""
     return next((cell for cell in grade_cells() if cell.grade_id == grade_id), None)
+
+
+def stale_cells(notebook: nbformat.NotebookNode) -> list[str]:
+    """Return the graded cells of ``notebook`` that grade other tests than the rubric in force.
+
+    A cell carries its tests and their points (``GradeCell.weights_text``);
+    one written under another rubric would grade them, not what the kit
+    records. (A cell's total is checked against the gradebook as well:
+    ``gradebook.kit_cells``.)
+    """
+    sources = {cell.metadata.get("nbgrader", {}).get("grade_id"): cell.source
+               for cell in notebook.cells if cell.metadata.get("nbgrader", {}).get("grade")}
+    return [f"{kit.grade_id} grades other tests or points than the rubric's"
+            for kit in grade_cells() if repr(kit.weights_text) not in sources.get(kit.grade_id, "")]
 
 
 def execute_timeout(cell) -> int:
@@ -98,7 +127,7 @@ def cell_source(cell: GradeCell) -> str:
     """Return the source of ``cell``: a visible note, then the hidden call to the judge."""
     return render("grade_cell.py.j2", stub=cell.stub, label=cell.label, points=cell.points,
                   points_text=f"{cell.points:g}", count=len(cell.tests),
-                  timeout=CELL_TIMEOUT).rstrip("\n")
+                  weights=cell.weights_text, timeout=CELL_TIMEOUT).rstrip("\n")
 
 
 def notebook_cell(cell: GradeCell) -> nbformat.NotebookNode:
@@ -112,16 +141,16 @@ def notebook_cell(cell: GradeCell) -> nbformat.NotebookNode:
     return code
 
 
-def section_intro() -> nbformat.NotebookNode:
-    """Return the markdown cell that opens the autograded section."""
+def section_intro(cells: tuple[GradeCell, ...]) -> nbformat.NotebookNode:
+    """Return the markdown cell that opens the autograded section of ``cells``."""
     lines = ["## Autograded checks", "",
              "The cells below are graded when your submission is autograded: each runs the "
              "hidden tests of one method of `P1_astar.py` and shows its score in your feedback. "
              "Running them here only prints what they grade. Leave them as they are "
              "(changes to them are undone when grading).", "",
              "| cell | points |", "|---|---|"]
-    lines += [f"| {cell.label} | {cell.points:g} |" for cell in grade_cells()]
-    lines.append(f"| **total** | {sum(cell.points for cell in grade_cells()):g} |")
+    lines += [f"| {cell.label} | {cell.points:g} |" for cell in cells]
+    lines.append(f"| **total** | {sum(cell.points for cell in cells):g} |")
     intro = nbformat.v4.new_markdown_cell("\n".join(lines))
     intro.id = "astar-autograded-intro"
     return intro

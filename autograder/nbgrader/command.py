@@ -33,6 +33,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     init.add_argument("--release", type=Path, default=None, metavar="DIR",
                       help="the student release built by `astar-kit release` "
                            "(default: the repo's assignment/)")
+    init.add_argument("--rubric", type=Path, default=None, metavar="FILE",
+                      help="an edited rubric (astar-kit rubric --init FILE): the graded cells "
+                           "get its points, and the course keeps it as rubric.toml")
     init.add_argument("--same-user", action="store_true",
                       help="all students submit as one OS user (fake students on one "
                            "machine): turn off collect's owner check")
@@ -91,7 +94,8 @@ def _run_init(args: argparse.Namespace) -> int:
 
     spec = CourseSpec(root=args.course.resolve(), assignment=args.assignment,
                       course_id=args.course_id, exchange=args.exchange,
-                      release=args.release or DEFAULT_RELEASE, same_user=args.same_user)
+                      release=args.release or DEFAULT_RELEASE, same_user=args.same_user,
+                      rubric=args.rubric)
     try:
         notes = write_course(spec, plan_course(spec), args.force)
     except CourseError as error:

@@ -8,7 +8,8 @@ with its bytes), checked, then written, in small steps:
    the reference in ``solutions/``, because nbgrader copies every
    non-notebook file of ``source/`` into the release verbatim;
 2. :func:`driver_notebook` appends the autograded cells (:mod:`.cells`) to
-   the release's notebook;
+   the release's notebook, with the points of the course's rubric file
+   when one is given (copied to the course as ``rubric.toml``);
 3. :func:`config_text` renders ``nbgrader_config.py``;
 4. :func:`plan_course` refuses a plan whose student files leak (:mod:`.leaks`);
 5. :func:`write_course` writes it, refusing to replace existing work unless
@@ -28,14 +29,18 @@ from pathlib import Path
 
 import nbformat
 
+from autograder.judge.rubric import all_tests
+from autograder.judge.rubric_file import RUBRIC_ENV, RubricError, applied, read_settings
 from autograder.release.build import source_files
 
 from . import leaks
 from .cells import (
+    COURSE_RUBRIC,
     DRIVER_TIMEOUT,
     EXECUTE_TIMEOUT,
     NOTEBOOK,
     SUBMISSION,
+    GradeCell,
     grade_cells,
     notebook_cell,
     section_intro,
@@ -75,6 +80,9 @@ class CourseSpec:
     same_user : bool
         Whether all students submit as one OS user (turns off collect's
         owner check).
+    rubric : Path or None
+        An instructor's rubric file (``astar-kit rubric --init``): copied to
+        the course as ``rubric.toml``, and the graded cells carry its points.
     """
 
     root: Path
@@ -83,6 +91,7 @@ class CourseSpec:
     exchange: Path
     release: Path
     same_user: bool = False
+    rubric: Path | None = None
 
     @property
     def source(self) -> Path:
@@ -107,26 +116,30 @@ def read_release(release: Path) -> dict[str, bytes]:
     return files
 
 
-def driver_notebook(release_notebook: bytes) -> bytes:
+def driver_notebook(release_notebook: bytes, cells: tuple[GradeCell, ...] | None = None
+                    ) -> bytes:
     """Return the release's notebook with the autograded section appended.
 
+    ``cells`` are the graded cells (default: those of the rubric in force).
     Outputs are cleared and any nbgrader metadata already in the notebook
     is dropped: only the kit's cells are graded.
     """
+    cells = grade_cells() if cells is None else cells
     notebook = nbformat.reads(release_notebook.decode("utf-8"), as_version=4)
     for cell in notebook.cells:
         cell.metadata.pop("nbgrader", None)
         if cell.cell_type == "code":
             cell.outputs, cell.execution_count = [], None
-    notebook.cells.append(section_intro())
-    notebook.cells.extend(notebook_cell(cell) for cell in grade_cells())
+    notebook.cells.append(section_intro(cells))
+    notebook.cells.extend(notebook_cell(cell) for cell in cells)
     nbformat.validate(notebook)
     return (nbformat.writes(notebook) + "\n").encode("utf-8")
 
 
 def config_text(spec: CourseSpec) -> str:
     """Return the course's ``nbgrader_config.py``."""
-    return render("nbgrader_config.py.j2", course_id=spec.course_id,
+    return render("nbgrader_config.py.j2", course_id=spec.course_id, rubric=COURSE_RUBRIC,
+                  rubric_env=RUBRIC_ENV,
                   exchange=str(spec.exchange.resolve()), same_user=spec.same_user,
                   submission=SUBMISSION, execute_timeout=EXECUTE_TIMEOUT,
                   driver_timeout=DRIVER_TIMEOUT,
@@ -151,11 +164,29 @@ def plan_course(spec: CourseSpec, solution: Path | None = DEFAULT_SOLUTION) -> d
     """
     release = read_release(spec.release)
     student = {name: content for name, content in release.items() if name != NOTEBOOK}
-    student[NOTEBOOK] = driver_notebook(release[NOTEBOOK])
+    student[NOTEBOOK] = driver_notebook(release[NOTEBOOK], grade_cells(_rubric_tests(spec)))
     _reject_leaks(student, solution)
     plan = {spec.source / name: content for name, content in student.items()}
     plan[spec.root / CONFIG] = config_text(spec).encode("utf-8")
+    if spec.rubric is not None:
+        plan[spec.root / COURSE_RUBRIC] = spec.rubric.read_bytes()
     return plan
+
+
+def _rubric_tests(spec: CourseSpec):
+    """The tests the course grades: the kit's, weighed by the course's rubric file if any.
+
+    Raises
+    ------
+    CourseError
+        If the rubric file cannot be used (the message names its line).
+    """
+    if spec.rubric is None:
+        return all_tests()
+    try:
+        return applied(all_tests(), read_settings(spec.rubric, all_tests()))
+    except RubricError as error:
+        raise CourseError(str(error)) from None
 
 
 def _reject_leaks(student: dict[str, bytes], solution: Path | None) -> None:

@@ -106,10 +106,17 @@ def _submissions(coursedir, assignment: str) -> list[tuple[str, Path]]:
 
 
 def _reason(folder: Path) -> str:
-    """Why the notebook is supplied, in words for the instructor and the student."""
-    if (folder / SUBMISSION).is_file():
+    """Why the notebook is supplied, in words for the instructor and the student.
+
+    The file named is the one every path grades (the kit's discovery rule:
+    a renamed or nested file counts), so the sentence is true of the grade.
+    """
+    from autograder.grade.layouts import student_folder
+
+    found = student_folder(folder, folder.name).path
+    if found is not None:
         return (f"no {NOTEBOOK} was handed in: the released one was added so that "
-                f"{SUBMISSION} is graded")
+                f"{found.relative_to(folder).as_posix()} is graded")
     return (f"neither {NOTEBOOK} nor {SUBMISSION} was handed in: the released notebook "
             "was added so that the submission is graded (0) and gets feedback")
 

@@ -114,8 +114,11 @@ def kit_cells(gradebook, assignment: str) -> list[KitCell]:
                 raise GradebookError(
                     f"cell {grade_cell.name} of {notebook.name} is worth "
                     f"{grade_cell.max_score:g} points in the gradebook but {kit.points:g} in "
-                    "the rubric: the rubric changed since the assignment was generated "
-                    "(run `astar-kit nbgrader init --force` and generate it again)")
+                    "the rubric in force (the course's rubric.toml, or the kit's without "
+                    "one): it changed since the assignment was generated. Rewrite the "
+                    "course with `astar-kit nbgrader init --force --rubric rubric.toml` "
+                    "(no --rubric for the kit's), then `nbgrader generate_assignment "
+                    f"{assignment} --force`")
             cells.append(KitCell(grade_cell.name, kit.stub, notebook.name, grade_cell.max_score))
     if not cells:
         raise GradebookError(f"assignment {assignment!r} has none of the kit's graded cells")

@@ -1,4 +1,4 @@
-"""What an autograded cell runs: ``python -I -m autograder.nbgrader.run_cell STUB FILE``.
+"""What an autograded cell runs: ``python -I -m autograder.nbgrader.run_cell STUB FILE [WEIGHTS]``.
 
 Grades the rubric tests of one group (``STUB``: a stub or ``integration``)
 on ``FILE`` with the kit's engine, exactly as ``astar-kit grade`` grades
@@ -7,13 +7,15 @@ group's score alone on the last line. The cell reads only that last line
 as its score, so the report is for people.
 
 Exit status 0 whenever the submission was graded (whatever it did), 2 for
-a usage error; any other failure is the grader's own and propagates (the
+a usage error (a bad WEIGHTS too); any other failure is the grader's own and propagates (the
 cell then shows it and scores 0).
 """
 
 from __future__ import annotations
 
+import json
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 from autograder.grade.submission import MAX_SOURCE_BYTES
@@ -23,9 +25,29 @@ from autograder.judge.rubric import GROUPS, Test, all_tests
 from . import summary
 
 
-def tests_of(group: str) -> tuple[Test, ...]:
-    """Return the rubric tests of ``group``, in rubric order."""
-    return tuple(test for test in all_tests() if test.stub == group)
+def tests_of(group: str, weights: dict[str, float] | None = None) -> tuple[Test, ...]:
+    """Return the rubric tests of ``group``, in rubric order.
+
+    ``weights`` (test name -> points, as the cell wrote them: ``GradeCell.weights_text``)
+    keeps only the tests it names, at its points; None keeps the kit's.
+
+    Raises
+    ------
+    ValueError
+        If ``weights`` names a test that is not one of ``group``'s or gives
+        points that are not a number >= 0.
+    """
+    mine = tuple(test for test in all_tests() if test.stub == group)
+    if weights is None:
+        return mine
+    names = {test.name for test in mine}
+    for name, points in weights.items():
+        if name not in names:
+            raise ValueError(f"{name!r} is not a test of {group}")
+        if isinstance(points, bool) or not isinstance(points, int | float) or not points >= 0:
+            raise ValueError(f"the points of {name} must be a number >= 0, not {points!r}")
+    return tuple(replace(test, points=weights[test.name]) for test in mine
+                 if test.name in weights)
 
 
 def read_submission(path: Path) -> tuple[bytes | None, str]:
@@ -38,9 +60,10 @@ def read_submission(path: Path) -> tuple[bytes | None, str]:
         return None, "no_submission"
 
 
-def grade_group(group: str, path: Path) -> SubmissionResult:
+def grade_group(group: str, path: Path, weights: dict[str, float] | None = None
+                ) -> SubmissionResult:
     """Grade ``group``'s tests on the file at ``path``; never raises for what the file does."""
-    tests = tests_of(group)
+    tests = tests_of(group, weights)
     source, problem = read_submission(path)
     if source is None:
         zeros = [TestResult(t.name, t.stub, 0.0, t.points, "", t.hidden) for t in tests]
@@ -57,12 +80,20 @@ def report(group: str, result: SubmissionResult) -> list[str]:
 def main(argv: list[str] | None = None) -> int:
     """Run the cell's grading; return the exit status."""
     argv = sys.argv[1:] if argv is None else argv
-    if len(argv) != 2 or argv[0] not in GROUPS:
-        print(f"usage: python -m autograder.nbgrader.run_cell {{{','.join(GROUPS)}}} FILE",
-              file=sys.stderr)
+    if len(argv) not in (2, 3) or argv[0] not in GROUPS:
+        print(f"usage: python -m autograder.nbgrader.run_cell {{{','.join(GROUPS)}}} FILE "
+              "[WEIGHTS]", file=sys.stderr)
         return 2
-    group, path = argv
-    print("\n".join(report(group, grade_group(group, Path(path)))))
+    group, path = argv[:2]
+    try:
+        weights = json.loads(argv[2]) if len(argv) == 3 else None
+        if weights is not None and not isinstance(weights, dict):
+            raise ValueError("WEIGHTS must be a JSON object of test name -> points")
+        tests_of(group, weights)
+    except ValueError as error:
+        print(f"run_cell: bad WEIGHTS: {error}", file=sys.stderr)
+        return 2
+    print("\n".join(report(group, grade_group(group, Path(path), weights))))
     return 0
 
 
