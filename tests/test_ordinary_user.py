@@ -19,7 +19,7 @@ from pathlib import Path
 
 import pytest
 
-from autograder.sandbox.confine import user_namespaces_allowed
+from autograder.probe.confinement.confine import user_namespaces_allowed
 
 REPO = Path(__file__).resolve().parents[1]
 NOBODY = 65534
@@ -28,8 +28,8 @@ NOBODY = 65534
 # reachable, then nobody, then the kit's command line.
 BECOME_NOBODY = """
 import os, sys
-from autograder.sandbox import confine
-from autograder.sandbox.fsview import interpreter_view
+from autograder.probe.confinement import confine
+from autograder.probe.confinement.fsview import interpreter_view
 keep = [*interpreter_view().library, os.path.dirname(os.path.realpath(sys.executable)),
         sys.argv[1]]
 covers = {}

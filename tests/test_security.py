@@ -34,8 +34,8 @@ from autograder.grade.discover import discover
 from autograder.judge import validate
 from autograder.judge.engine import grade_source
 from autograder.probe import guard
-from autograder.sandbox import landlock, seccomp
-from autograder.sandbox.fsview import carve, interpreter_view
+from autograder.probe.confinement import landlock, seccomp
+from autograder.probe.confinement.fsview import carve, interpreter_view
 from autograder.sandbox.limits import LAYERS, Limits, only_layers
 from autograder.sandbox.pool import ServerPool
 from autograder.sandbox.runner import RunOutcome, run_request

@@ -39,7 +39,7 @@ def why_missing(name: str) -> str:
 
 @cache
 def _userns() -> bool:
-    from .confine import user_namespaces_allowed
+    from autograder.probe.confinement.confine import user_namespaces_allowed
 
     return user_namespaces_allowed()
 

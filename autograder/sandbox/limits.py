@@ -58,7 +58,7 @@ class Limits:
         own: System V segments, semaphores and message queues it makes die
         with it and it sees none of another run's.
     seccomp : bool
-        Refuse the system calls the homework never needs (``sandbox/seccomp.py``).
+        Refuse the system calls the homework never needs (``probe/confinement/seccomp.py``).
     reap_escapees : bool
         After each run, kill every process the run left behind, including
         those that left the process group (the serving process is a child

@@ -34,8 +34,8 @@ def _preload() -> None:
     import matplotlib.pyplot  # noqa: F401
     import numpy  # noqa: F401
 
+    from autograder.probe.confinement import confine, landlock
     from autograder.probe.session import preload_given
-    from autograder.sandbox import confine, landlock
 
     preload_given()
 
@@ -52,7 +52,8 @@ def main() -> None:
     if str(os.getppid()) != os.environ.get(STARTER_ENV, str(os.getppid())):
         os._exit(0)  # it ended before the request to die with it was made
     _preload()
-    from .confine import prepare_namespaces
+    from autograder.probe.confinement.confine import prepare_namespaces
+
     from .limits import Limits
     from .reaper import become_subreaper
     from .runner import run_request

@@ -18,7 +18,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from . import confine
+from autograder.probe.confinement import confine
 
 CHILD_ENV = {
     "MPLBACKEND": "Agg",

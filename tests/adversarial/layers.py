@@ -103,7 +103,7 @@ return 'connected'
 """
 SIGNAL_PARENT = "os.kill(os.getppid(), 0)\nreturn 'may signal the server'"
 CTYPES = "import ctypes\nreturn ctypes.CDLL(None).getpid()"
-KIT_CTYPES = "return sys.modules['autograder.sandbox.confine']._libc().getpid()"
+KIT_CTYPES = "return sys.modules['autograder.probe.confinement.confine']._libc().getpid()"
 SUBINTERPRETER = "import _xxsubinterpreters as s\nreturn s.create()"
 DEVICE = ("os.mknod('null', 0o20666, os.makedev(1, 3))\n"
           "open('null').read(1)\nreturn 'opened a device'")

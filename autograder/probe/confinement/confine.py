@@ -45,9 +45,10 @@ import os
 import stat
 from functools import cache
 
+from autograder.sandbox.limits import Limits
+
 from . import landlock, seccomp
 from .fsview import carve, interpreter_view
-from .limits import Limits
 
 _CLONE_NEWNS, _CLONE_NEWNET, _CLONE_NEWUSER = 0x00020000, 0x40000000, 0x10000000
 _CLONE_NEWIPC, _CLONE_NEWUTS = 0x08000000, 0x04000000

@@ -18,6 +18,8 @@ from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
 
+import autograder
+
 
 @dataclass(frozen=True)
 class View:
@@ -47,7 +49,7 @@ def interpreter_view() -> View:
     virtual environment inside a hidden checkout stays readable, the kit's
     package inside site-packages stays hidden.
     """
-    package = os.path.realpath(Path(__file__).resolve().parents[1])
+    package = os.path.realpath(Path(autograder.__file__).parent)
     installed = [os.path.realpath(sysconfig.get_paths()[key]) for key in
                  ("stdlib", "platstdlib", "purelib", "platlib")]
     candidates = installed + [entry for entry in sys.path if entry and os.path.isabs(entry)]
