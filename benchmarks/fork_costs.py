@@ -31,10 +31,10 @@ from throughput import REFERENCE, inprocess_runner  # noqa: E402
 
 from autograder.judge.engine import STUDENT_STUBS, canonical_sources  # noqa: E402
 from autograder.judge.rubric import all_tests, cases_of  # noqa: E402
+from autograder.limits import Limits  # noqa: E402
 from autograder.probe import session  # noqa: E402
 from autograder.probe.confinement.confine import prepare_namespaces  # noqa: E402
 from autograder.sandbox import runner, server, spawn  # noqa: E402
-from autograder.sandbox.limits import Limits  # noqa: E402
 from autograder.sandbox.reaper import become_subreaper  # noqa: E402
 from autograder.sandbox.workdir import sandbox_parent  # noqa: E402
 

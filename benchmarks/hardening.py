@@ -42,8 +42,8 @@ from autograder.grade.batch import run_batch  # noqa: E402
 from autograder.grade.discover import discover  # noqa: E402
 from autograder.judge import validate  # noqa: E402
 from autograder.judge.engine import grade_source  # noqa: E402
+from autograder.limits import Limits  # noqa: E402
 from autograder.probe.confinement import landlock  # noqa: E402
-from autograder.sandbox.limits import Limits  # noqa: E402
 from autograder.sandbox.pool import ServerPool  # noqa: E402
 
 HANGS = ("import_loop", "unreachable_loop")

@@ -53,7 +53,7 @@ from autograder.grade.discover import discover  # noqa: E402
 from autograder.grade.records import grade_one  # noqa: E402
 from autograder.grade.report import write_summary  # noqa: E402
 from autograder.grade.submission import Submission  # noqa: E402
-from autograder.sandbox.limits import Limits  # noqa: E402
+from autograder.limits import Limits  # noqa: E402
 from autograder.sandbox.pool import ServerPool  # noqa: E402
 
 REFERENCE = REPO / "solutions" / "P1_astar.py"

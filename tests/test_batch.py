@@ -23,7 +23,7 @@ from autograder.grade.batch import run_batch
 from autograder.grade.discover import discover
 from autograder.grade.submission import Submission
 from autograder.grade.workers import WorkerPool
-from autograder.sandbox.limits import Limits
+from autograder.limits import Limits
 from autograder.sandbox.pool import ServerPool
 from autograder.sandbox.reaper import descendants
 

@@ -25,11 +25,11 @@ from autograder.feedback.report import stub_section
 from autograder.grade.outputs import RECORD, dumps
 from autograder.grade.records import grade_one
 from autograder.grade.submission import Submission
+from autograder.limits import Limits
 from autograder.nbgrader import cell_feedback
 from autograder.nbgrader.autograde import OUTPUT
 from autograder.nbgrader.cells import SUBMISSION, cell_of
 from autograder.nbgrader.preprocessors import ClearStudentOutputs, HideHiddenTests, KitFeedback
-from autograder.sandbox.limits import Limits
 from autograder.sandbox.pool import ServerPool
 
 ASSIGNMENT = "hw2"

@@ -16,7 +16,7 @@ from autograder.feedback.priorities import Failing, Priority, fix_first
 from autograder.feedback.report import write_feedback
 from autograder.grade.records import grade_one
 from autograder.grade.submission import Submission
-from autograder.sandbox.limits import Limits
+from autograder.limits import Limits
 from autograder.sandbox.pool import ServerPool
 
 NAMES = ("reference", "four_connected", "own_tie_break", "bfs_order", "script_injection",

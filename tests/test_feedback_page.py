@@ -23,7 +23,7 @@ from PIL import Image
 from autograder.feedback.report import write_feedback
 from autograder.grade.records import grade_one
 from autograder.grade.submission import Submission
-from autograder.sandbox.limits import Limits
+from autograder.limits import Limits
 from autograder.sandbox.pool import ServerPool
 
 BUGGY = "four_connected"  # one named misconception, and failures it does not explain

@@ -74,7 +74,7 @@ def graded_as_root():
     """Root's records of a few students of the class, on the same fixed worlds."""
     from autograder.grade.discover import discover
     from autograder.grade.records import grade_one
-    from autograder.sandbox.limits import Limits
+    from autograder.limits import Limits
     from autograder.sandbox.pool import ServerPool
 
     found = {s.student: s for s in discover([str(REPO / "examples" / "sample_class")])
@@ -120,7 +120,7 @@ def test_root_grading_records_every_layer(tmp_path):
         pytest.skip("root's layers")
     from autograder.grade.records import grade_one
     from autograder.grade.submission import Submission
-    from autograder.sandbox.limits import Limits
+    from autograder.limits import Limits
 
     path = REPO / "solutions" / "P1_astar.py"
     record = grade_one(Submission("ada", path, str(path)), Limits())

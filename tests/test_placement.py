@@ -96,7 +96,7 @@ def test_the_same_file_regrades_the_same_and_a_resubmission_gets_other_worlds(po
 
 
 def _limits():
-    from autograder.sandbox.limits import Limits
+    from autograder.limits import Limits
 
     return Limits()
 

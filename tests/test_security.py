@@ -33,10 +33,10 @@ from autograder.grade.batch import run_batch
 from autograder.grade.discover import discover
 from autograder.judge import validate
 from autograder.judge.engine import grade_source
+from autograder.limits import LAYERS, Limits, only_layers
 from autograder.probe import guard
 from autograder.probe.confinement import landlock, seccomp
 from autograder.probe.confinement.fsview import carve, interpreter_view
-from autograder.sandbox.limits import LAYERS, Limits, only_layers
 from autograder.sandbox.pool import ServerPool
 from autograder.sandbox.runner import RunOutcome, run_request
 from autograder.sandbox.spawn import spawn_interpreter
@@ -413,7 +413,7 @@ HANGING_GRADER = """
 import sys
 sys.path.insert(0, {tests!r})
 from adversarial import layers
-from autograder.sandbox.limits import Limits
+from autograder.limits import Limits
 from autograder.sandbox.pool import ServerPool
 
 pool = ServerPool(1)

@@ -11,7 +11,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from autograder.sandbox.limits import Limits
+from autograder.limits import Limits
 from autograder.sandbox.pool import ProbeServer
 from autograder.sandbox.runner import RawObservations, RunOutcome, decode_observation
 

@@ -26,8 +26,8 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
 from autograder.judge.placement import seed_for
+from autograder.limits import Limits
 from autograder.sandbox import reaper
-from autograder.sandbox.limits import Limits
 
 from .late import as_record
 from .outputs import RECORD, atomic_write, dumps, read_record, write_class_files, write_student

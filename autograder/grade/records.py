@@ -17,8 +17,8 @@ from autograder.judge.engine import Runner, SubmissionResult, TestResult, grade_
 from autograder.judge.placement import seed_for
 from autograder.judge.rubric import GROUPS
 from autograder.judge.rubric_file import tests_in_force
+from autograder.limits import Limits
 from autograder.sandbox.layers import missing_layers
-from autograder.sandbox.limits import Limits
 from autograder.sandbox.runner import run_request
 
 from .late import as_record

@@ -25,7 +25,7 @@ import sys
 import time
 
 from autograder.judge.engine import Runner
-from autograder.sandbox.limits import Limits
+from autograder.limits import Limits
 
 from .outputs import results_file, student_files
 from .records import empty_result, grade_one, record_of, source_of

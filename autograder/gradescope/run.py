@@ -31,7 +31,7 @@ def grade_folder(folder: Path) -> dict:
     from autograder.grade.outputs import gradescope_results
     from autograder.grade.records import grade_one
     from autograder.grade.submission import Submission
-    from autograder.sandbox.limits import Limits
+    from autograder.limits import Limits
     from autograder.sandbox.pool import ServerPool
 
     if folder.is_dir():

@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 from functools import cache
 
 from autograder.assignment import CALL_STUBS, STUBS
+from autograder.limits import Limits
 from autograder.probe.compose import GIVEN_ATTRIBUTES
-from autograder.sandbox.limits import Limits
 from autograder.sandbox.runner import RunOutcome, run_request
 from autograder.sandbox.workdir import resource_path
 

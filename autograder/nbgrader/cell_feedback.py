@@ -33,7 +33,7 @@ from autograder.feedback.report import stub_section
 from autograder.grade.batch import is_done
 from autograder.grade.outputs import read_record
 from autograder.grade.submission import Submission
-from autograder.sandbox.limits import Limits
+from autograder.limits import Limits
 
 from .autograde import OUTPUT
 from .cells import SUBMISSION

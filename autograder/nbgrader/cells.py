@@ -19,7 +19,7 @@ import nbformat
 
 from autograder.assignment import FILENAME
 from autograder.judge.rubric import GROUPS, all_tests
-from autograder.sandbox.limits import Limits
+from autograder.limits import Limits
 
 from .templating import render
 

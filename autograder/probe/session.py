@@ -16,7 +16,7 @@ import matplotlib  # noqa: E402 - the backend must be chosen first
 
 matplotlib.use("Agg")
 
-from autograder.sandbox.limits import Limits, apply_limits  # noqa: E402
+from autograder.limits import Limits  # noqa: E402
 from autograder.sandbox.reaper import die_with_parent  # noqa: E402
 
 from . import encode, guard  # noqa: E402
@@ -29,6 +29,7 @@ from .compose import (  # noqa: E402
 )
 from .confinement.confine import confine  # noqa: E402
 from .confinement.fsview import interpreter_view  # noqa: E402
+from .confinement.rlimits import apply_limits  # noqa: E402
 
 # Bound before any student code runs, so that patching json or os later does
 # not change how observations leave the process.

@@ -10,7 +10,7 @@ from __future__ import annotations
 import os
 from functools import cache
 
-from .limits import LAYERS, Limits
+from autograder.limits import LAYERS, Limits
 
 
 def missing_layers(limits: Limits, in_force: list[str] | None) -> list[str]:

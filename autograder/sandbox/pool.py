@@ -21,7 +21,8 @@ import tempfile
 import time
 from functools import cache
 
-from .limits import Limits, limits_to_dict
+from autograder.limits import Limits, limits_to_dict
+
 from .runner import RunOutcome
 from .server import STARTER_ENV
 from .spawn import CHILD_ENV

@@ -19,8 +19,9 @@ from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from autograder.limits import Limits, limits_to_dict
+
 from . import reaper
-from .limits import Limits, limits_to_dict
 from .spawn import Child
 from .workdir import GIVEN, SUBMISSION, make_workdir, remove_workdir
 

@@ -52,9 +52,9 @@ def main() -> None:
     if str(os.getppid()) != os.environ.get(STARTER_ENV, str(os.getppid())):
         os._exit(0)  # it ended before the request to die with it was made
     _preload()
+    from autograder.limits import Limits
     from autograder.probe.confinement.confine import prepare_namespaces
 
-    from .limits import Limits
     from .reaper import become_subreaper
     from .runner import run_request
     from .spawn import spawn_fork

@@ -10,7 +10,7 @@ from __future__ import annotations
 import textwrap
 
 from autograder.judge.engine import canonical_sources
-from autograder.sandbox.limits import Limits
+from autograder.limits import Limits
 
 TEMPLATE = '''\
 import os, sys, time, json, signal

@@ -45,7 +45,7 @@ import os
 import stat
 from functools import cache
 
-from autograder.sandbox.limits import Limits
+from autograder.limits import Limits
 
 from . import landlock, seccomp
 from .fsview import carve, interpreter_view

@@ -3,11 +3,18 @@
 ``Limits`` travels with every request (as plain data), so the budgets and the
 hardening layers of a run are chosen by the judge, not by the process that
 serves it. docs/security.md describes each layer and the test that covers it.
+
+It is the one piece of configuration both sides of the trust boundary read:
+the judge and the batch choose it, the sandbox (``autograder.sandbox``)
+passes it on and enforces the wall-clock budgets, and the probe applies the
+rest to itself (``autograder.probe.confinement``: the layers, the rlimits).
+So it lives in neither package and holds only data, no system call: the
+grader's side imports it without importing code that runs in the probe, and
+the probe without importing the grader's.
 """
 
 from __future__ import annotations
 
-import resource
 from dataclasses import asdict, dataclass, replace
 
 # The hardening layers, each switchable on its own (see Limits.layer).
@@ -99,24 +106,6 @@ def only_layers(limits: Limits, *names: str) -> Limits:
     for name in names:
         limits.layer(name)  # validates the name
     return replace(limits, hardened=True, **{n: n in names for n in LAYERS})
-
-
-def apply_limits(limits: Limits) -> None:
-    """Set the rlimits of the calling process (the probe, before student code).
-
-    Call it after dropping privileges: RLIMIT_NPROC counts the processes of
-    the real user, and an unprivileged process can only lower its limits.
-    """
-    pairs = {
-        resource.RLIMIT_CPU: limits.cpu_seconds,
-        resource.RLIMIT_AS: limits.memory_bytes,
-        resource.RLIMIT_FSIZE: limits.file_bytes,
-        resource.RLIMIT_NOFILE: limits.open_files,
-        resource.RLIMIT_NPROC: limits.processes,
-        resource.RLIMIT_CORE: 0,
-    }
-    for which, value in pairs.items():
-        resource.setrlimit(which, (value, value))
 
 
 def limits_to_dict(limits: Limits) -> dict:
