@@ -88,13 +88,13 @@ def instrument() -> None:
 
     os.fork = fork
     spawn.Child.wait = _stamped(spawn.Child.wait, "wait for the exit", "probe reaped")
-    become = spawn._become_probe
+    become = session.serve_forked
 
     def become_probe(*args):
         _started_probe.append(time.perf_counter())  # stdout is not the probe's yet
         become(*args)
 
-    spawn._become_probe = become_probe
+    session.serve_forked = become_probe
     serve = session.serve
 
     def serve_stamped(request, fd):

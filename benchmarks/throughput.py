@@ -106,8 +106,9 @@ def inprocess_runner(source: bytes, request: dict, limits: Limits):
     """
     from autograder.probe.cases import run_case
     from autograder.probe.compose import canonical_functions, graded_class, student_class
-    from autograder.probe.session import GIVEN_MODULE, load_module, preload_given
+    from autograder.probe.session import GIVEN_MODULE, load_module
     from autograder.sandbox.runner import RawObservations, RunOutcome
+    from autograder.sandbox.server import preload_given
     from autograder.sandbox.workdir import SUBMISSION, make_workdir, remove_workdir
 
     if GIVEN_MODULE not in sys.modules:

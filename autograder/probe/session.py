@@ -7,8 +7,9 @@ import json
 import os
 import sys
 import types
+from pathlib import Path
 
-from autograder.assignment import FILENAME, MODULE
+from autograder.assignment import MODULE
 
 os.environ.setdefault("MPLBACKEND", "Agg")
 
@@ -17,7 +18,6 @@ import matplotlib  # noqa: E402 - the backend must be chosen first
 matplotlib.use("Agg")
 
 from autograder.limits import Limits  # noqa: E402
-from autograder.sandbox.reaper import die_with_parent  # noqa: E402
 
 from . import encode, guard  # noqa: E402
 from .cases import run_case  # noqa: E402
@@ -27,7 +27,7 @@ from .compose import (  # noqa: E402
     graded_class,
     student_class,
 )
-from .confinement.confine import confine  # noqa: E402
+from .confinement.confine import confine, die_with_parent, inherited_fds  # noqa: E402
 from .confinement.fsview import interpreter_view  # noqa: E402
 from .confinement.rlimits import apply_limits  # noqa: E402
 
@@ -65,24 +65,38 @@ def load_module(name: str, path: str) -> types.ModuleType:
 GIVEN_MODULE = "astar_kit_given"
 
 
-def preload_given() -> None:
-    """In a warm server: import the kit's given code once, before any fork.
-
-    Every probe forked from the server then starts with the given module
-    and ``utils`` already compiled (the very files each working directory
-    holds), instead of compiling them again per run.
-    """
-    from autograder.sandbox.workdir import resource_path
-
-    load_module("utils", str(resource_path("given", "utils.py")))
-    load_module(GIVEN_MODULE, str(resource_path("given", FILENAME)))
-
-
 def main(argv: list[str]) -> None:
     """Entry of a fresh interpreter: the request comes on stdin."""
     request = json.loads(sys.stdin.read())
     sys.stdin = open(os.devnull)
     serve(request, int(argv[0]))
+
+
+def serve_forked(workdir: Path, request: dict, channel_fd: int, output_fd: int,
+                 env: dict[str, str]) -> None:
+    """Entry of a process forked from a warm server: become the probe, then serve.
+
+    The fork holds the server's descriptors, directory and environment. It
+    starts a session of its own (its whole group can then be killed), keeps
+    only the channel, the output pipe (as stdout and stderr) and the
+    namespaces the server prepared, moves to ``workdir`` and takes ``env`` as
+    its whole environment: what ``spawn_interpreter`` asks of a fresh one.
+    """
+    os.setsid()
+    devnull = os.open(os.devnull, os.O_RDONLY)
+    os.dup2(devnull, 0)
+    os.dup2(output_fd, 1)
+    os.dup2(output_fd, 2)
+    keep = sorted({channel_fd, *inherited_fds()})
+    for low, high in zip([2, *keep], [*keep, 1 << 16], strict=True):
+        os.closerange(low + 1, high)
+    os.chdir(workdir)
+    os.environ.clear()
+    os.environ.update(env)
+    sys.stdout = open(1, "w", buffering=1, closefd=False)
+    sys.stderr = open(2, "w", buffering=1, closefd=False)
+    sys.stdin = open(0, closefd=False)
+    serve(request, channel_fd)
 
 
 def serve(request: dict, channel_fd: int) -> None:

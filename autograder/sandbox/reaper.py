@@ -6,8 +6,9 @@ itself a *child subreaper* (``prctl(PR_SET_CHILD_SUBREAPER)``): every orphan
 among its descendants is re-parented to it instead of to init, so after a
 run every leftover process is, or will become, its child.
 ``reap_children`` kills and reaps them until none is left. And each serving
-process and probe asks to die with its parent (``die_with_parent``), so
-killing the grader ends every process below it at once.
+process and probe asks to die with its parent (``die_with_parent``, on the
+probe's side: ``autograder.probe.confinement.confine``), so killing the
+grader ends every process below it at once.
 
 When a batch is interrupted, ``kill_tree`` ends everything the grader
 started: the warm servers run in sessions of their own (a Ctrl-C at the
@@ -23,7 +24,7 @@ import os
 import signal
 from pathlib import Path
 
-_PR_SET_PDEATHSIG, _PR_SET_CHILD_SUBREAPER = 1, 36
+_PR_SET_CHILD_SUBREAPER = 36
 MAX_ROUNDS = 1000
 PROC = Path("/proc")
 
@@ -39,19 +40,6 @@ def become_subreaper() -> bool:
         ok = False
     _state["subreaper"] = ok
     return ok
-
-
-def die_with_parent() -> bool:
-    """Have the kernel SIGKILL this process when the thread that started it ends.
-
-    A change of user clears the request: a probe makes it after dropping
-    privileges. False if the kernel refuses.
-    """
-    try:
-        libc = ctypes.CDLL(None, use_errno=True)
-        return libc.prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) == 0
-    except (OSError, AttributeError):
-        return False
 
 
 def is_subreaper() -> bool:

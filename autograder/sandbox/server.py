@@ -35,7 +35,6 @@ def _preload() -> None:
     import numpy  # noqa: F401
 
     from autograder.probe.confinement import confine, landlock
-    from autograder.probe.session import preload_given
 
     preload_given()
 
@@ -44,9 +43,26 @@ def _preload() -> None:
     landlock.abi_version()
 
 
+def preload_given() -> None:
+    """Import the kit's given code once, before any fork.
+
+    Every probe forked from the server then starts with the given module
+    and ``utils`` already compiled (the very files each working directory
+    holds), under the names the probe looks for, instead of compiling them
+    again per run.
+    """
+    from autograder.assignment import FILENAME
+    from autograder.probe.session import GIVEN_MODULE, load_module
+
+    from .workdir import resource_path
+
+    load_module("utils", str(resource_path("given", "utils.py")))
+    load_module(GIVEN_MODULE, str(resource_path("given", FILENAME)))
+
+
 def main() -> None:
     """Serve until stdin closes, or until the process that started it ends."""
-    from .reaper import die_with_parent
+    from autograder.probe.confinement.confine import die_with_parent
 
     die_with_parent()
     if str(os.getppid()) != os.environ.get(STARTER_ENV, str(os.getppid())):

@@ -4,10 +4,12 @@
 simple and independent, but each run pays for the interpreter and numpy.
 ``spawn_fork`` forks the current process, which must be the warm probe
 server (numpy, matplotlib and the probe already imported, no thread
-running): isolation then costs a fork. Either way the child gets a new
-session (so the whole group can be killed), a fresh working directory, the
-observation channel and an output pipe, and applies its own rlimits before
-any student code runs.
+running): isolation then costs a fork, and the child goes straight to the
+probe's side (``probe.session.serve_forked``). Either way the child gets a
+new session (so the whole group can be killed), a fresh working directory,
+the environment of ``child_env``, the observation channel and an output
+pipe, and confines itself and applies its own rlimits before any student
+code runs. Nothing of this module runs in the probe.
 """
 
 from __future__ import annotations
@@ -17,8 +19,6 @@ import os
 import subprocess
 import sys
 from pathlib import Path
-
-from autograder.probe.confinement import confine
 
 CHILD_ENV = {
     "MPLBACKEND": "Agg",
@@ -118,31 +118,13 @@ def spawn_fork(workdir: Path, request: dict) -> Child:
     channel_r, channel_w = os.pipe()
     output_r, output_w = os.pipe()
     pid = os.fork()
-    if pid == 0:  # the child: never returns
+    if pid == 0:  # the child becomes the probe at once and never returns
         try:
-            _become_probe(workdir, request, channel_w, output_w)
+            from autograder.probe.session import serve_forked
+
+            serve_forked(workdir, request, channel_w, output_w, child_env(workdir))
         finally:
             os._exit(70)
     os.close(channel_w)
     os.close(output_w)
     return Child(pid, channel_r, output_r)
-
-
-def _become_probe(workdir: Path, request: dict, channel_w: int, output_w: int) -> None:
-    os.setsid()
-    devnull = os.open(os.devnull, os.O_RDONLY)
-    os.dup2(devnull, 0)
-    os.dup2(output_w, 1)
-    os.dup2(output_w, 2)
-    keep = sorted({channel_w, *confine.inherited_fds()})
-    for low, high in zip([2, *keep], [*keep, 1 << 16], strict=True):
-        os.closerange(low + 1, high)
-    os.chdir(workdir)
-    os.environ.clear()
-    os.environ.update(child_env(workdir))
-    sys.stdout = open(1, "w", buffering=1, closefd=False)
-    sys.stderr = open(2, "w", buffering=1, closefd=False)
-    sys.stdin = open(0, closefd=False)
-    from autograder.probe.session import serve
-
-    serve(request, channel_w)

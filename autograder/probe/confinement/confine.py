@@ -35,6 +35,10 @@ so successive runs sharing the namespaces cannot meet.
 A layer the platform lacks (not root, no Landlock) is skipped and left out
 of the list ``confine`` returns, which the probe reports to the runner.
 Anything else going wrong raises: the probe then never runs the submission.
+
+Once confined, the probe asks the kernel to kill it when the process serving
+it ends (``die_with_parent``: the privilege drop would clear an earlier
+request); a warm server asks the same for itself at its start.
 """
 
 from __future__ import annotations
@@ -42,6 +46,7 @@ from __future__ import annotations
 import ctypes
 import errno
 import os
+import signal
 import stat
 from functools import cache
 
@@ -52,6 +57,7 @@ from .fsview import carve, interpreter_view
 
 _CLONE_NEWNS, _CLONE_NEWNET, _CLONE_NEWUSER = 0x00020000, 0x40000000, 0x10000000
 _CLONE_NEWIPC, _CLONE_NEWUTS = 0x08000000, 0x04000000
+_PR_SET_PDEATHSIG = 1
 _MS_NOSUID, _MS_NODEV, _MS_BIND, _MS_REC, _MS_PRIVATE = 2, 4, 0x1000, 0x4000, 1 << 18
 # Shared libraries an extension module imported late may still need.
 SYSTEM_LIBRARIES = ("/lib", "/lib64", "/usr/lib", "/usr/lib64", "/usr/local/lib",
@@ -143,6 +149,18 @@ def confine(limits: Limits, workdir: str) -> list[str]:
     if limits.layer("seccomp") and seccomp.install():
         active.append("seccomp")
     return active
+
+
+def die_with_parent() -> bool:
+    """Have the kernel SIGKILL this process when the thread that started it ends.
+
+    A change of user clears the request: a probe makes it after dropping
+    privileges. False if the kernel refuses.
+    """
+    try:
+        return _libc().prctl(_PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0) == 0
+    except (OSError, AttributeError):
+        return False
 
 
 @cache
