@@ -23,6 +23,7 @@ from functools import cache
 
 from autograder.limits import Limits, limits_to_dict
 
+from . import reaper
 from .runner import RunOutcome
 from .server import STARTER_ENV
 from .spawn import CHILD_ENV
@@ -97,10 +98,7 @@ class ProbeServer:
 
     def kill(self) -> None:
         """Stop the server at once (the pool then replaces it)."""
-        try:
-            os.killpg(self.process.pid, 9)
-        except (ProcessLookupError, PermissionError):
-            pass
+        reaper.kill_group(self.process.pid)
         self.process.wait()
 
     @property
@@ -113,7 +111,7 @@ class ProbeServer:
             try:
                 self.process.wait(timeout=5)
             except subprocess.TimeoutExpired:
-                os.killpg(self.process.pid, 9)
+                reaper.kill_group(self.process.pid)
                 self.process.wait()
         for stream in (self.process.stdin, self.process.stdout):
             try:

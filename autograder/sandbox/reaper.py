@@ -10,6 +10,9 @@ process and probe asks to die with its parent (``die_with_parent``, on the
 probe's side: ``autograder.probe.confinement.confine``), so killing the
 grader ends every process below it at once.
 
+A probe or a server that overruns or answers badly is ended with its whole
+process group (``kill_group``): each is the leader of a session of its own.
+
 When a batch is interrupted, ``kill_tree`` ends everything the grader
 started: the warm servers run in sessions of their own (a Ctrl-C at the
 terminal does not reach them) and fork their probes into further sessions,
@@ -59,6 +62,14 @@ def children(root: int | None = None) -> list[int]:
         return sorted(pids)
     except OSError:  # kernels without /proc/.../children: read every stat
         return sorted(pid for pid, ppid in _parents().items() if ppid == root)
+
+
+def kill_group(leader: int) -> None:
+    """SIGKILL the whole process group of ``leader`` (a probe or a server: session leaders)."""
+    try:
+        os.killpg(leader, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
 
 
 def reap_children() -> int:

@@ -20,6 +20,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+from . import reaper
+
 CHILD_ENV = {
     "MPLBACKEND": "Agg",
     "OPENBLAS_NUM_THREADS": "1",
@@ -56,10 +58,7 @@ class Child:
 
     def kill(self) -> None:
         """Kill the child's whole process group (it is a session leader)."""
-        try:
-            os.killpg(self.pid, 9)
-        except (ProcessLookupError, PermissionError):
-            pass
+        reaper.kill_group(self.pid)
 
     def close(self) -> None:
         for fd in (self.channel_fd, self.output_fd):
