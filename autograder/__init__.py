@@ -2,8 +2,10 @@
 
 Subpackages, one per job:
 
-- ``probe``: runs inside the sandbox; loads a submission and reports observations.
-- ``sandbox``: starts and confines the probe processes.
+- ``probe``: everything that runs inside the sandboxed probe process; it
+  confines itself, loads a submission and reports observations.
+- ``sandbox``: the grader's side: starts the probe processes, feeds them and
+  reads what they report.
 - ``judge``: trusted; turns observations into points and feedback. Never imports
   student code.
 - ``release``, ``grade``, ``compare``, ``nbgrader``: the user-facing commands.
