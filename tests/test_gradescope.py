@@ -68,6 +68,7 @@ def test_bundle_layout(bundle):
     with zipfile.ZipFile(bundle / wheel_name()) as wheel:
         inside = set(wheel.namelist())
     for needed in ("autograder/judge/rubric.py", "autograder/probe/session.py",
+                   "autograder/probe/confinement/confine.py", "autograder/limits.py",
                    "autograder/resources/given/P1_astar.py",
                    "autograder/resources/canonical/is_free.py",
                    "autograder/grade/templates/summary.html.j2",
