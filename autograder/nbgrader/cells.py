@@ -23,7 +23,7 @@ import nbformat
 from autograder.assignment import FILENAME
 from autograder.judge.rubric import GROUPS
 from autograder.judge.rubric_file import tests_in_force
-from autograder.sandbox.limits import Limits
+from autograder.limits import Limits
 
 from .templating import render
 

@@ -10,7 +10,7 @@ from __future__ import annotations
 import os
 from functools import cache
 
-from .limits import LAYERS, Limits
+from autograder.limits import LAYERS, Limits
 
 
 def missing_layers(limits: Limits, in_force: list[str] | None) -> list[str]:
@@ -39,7 +39,7 @@ def why_missing(name: str) -> str:
 
 @cache
 def _userns() -> bool:
-    from .confine import user_namespaces_allowed
+    from autograder.probe.confinement.confine import user_namespaces_allowed
 
     return user_namespaces_allowed()
 
