@@ -193,13 +193,13 @@ def test_grade_makes_the_secret_resumes_with_it_and_regrades_under_another(tmp_p
     assert json.loads((out / "ada" / "grading.json").read_text())["world_seed"] is None
 
 
-def test_a_world_left_out_of_the_registry_cannot_be_used():
+def test_a_world_made_without_hidden_cannot_be_used():
     from dataclasses import replace
 
     from autograder.judge.worlds import HW2_SIMPLE, hidden_worlds
 
     stray = replace(HW2_SIMPLE, name="stray")
     for seed in (None, 7):
-        with pytest.raises(KeyError, match="not listed"):
+        with pytest.raises(KeyError, match="not registered"):
             hidden_worlds(seed)[stray]
     assert hidden_worlds(7)[HW2_SIMPLE].name == HW2_SIMPLE.name
