@@ -10,10 +10,10 @@ turned off, one made visible).
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import nbformat
-import pytest
 from corpus.materialize import source_of
 from test_nbgrader import ASSIGNMENT, generated_course, grades
 
@@ -104,11 +104,12 @@ def by_gradescope(tmp_path: Path, monkeypatch, rubric: Path | None) -> dict[str,
     return results
 
 
-@pytest.mark.parametrize("edited", [False, True], ids=["kits_rubric", "edited_rubric"])
-def test_the_three_paths_give_the_same_points_and_statuses(tmp_path, monkeypatch, edited):
+def test_the_three_paths_give_the_same_points_and_statuses(tmp_path, monkeypatch, capsys):
+    # An edited rubric: each path must also weigh the tests by it. (With the
+    # kit's table the paths share the same code; the table is one more input.)
     monkeypatch.setenv(RUBRIC_ENV, "")  # whatever a path puts in force is undone afterwards
-    rubric = edited_rubric(tmp_path) if edited else None
-    flag = ["--rubric", str(rubric)] if rubric else []
+    rubric = edited_rubric(tmp_path)
+    flag = ["--rubric", str(rubric)]
     graded = by_grade(tmp_path, flag)
     monkeypatch.setenv(RUBRIC_ENV, "")
     course, autograded = by_nbgrader(tmp_path, flag)
@@ -129,9 +130,10 @@ def test_the_three_paths_give_the_same_points_and_statuses(tmp_path, monkeypatch
     assert statuses["ada"] == statuses["eve"] == "ok" and statuses["cy"] == "syntax_error"
     assert statuses["dee"] != "ok" and graded["dee"]["total"] == 0
     points = {t["name"]: t["max_score"] for t in graded["ada"]["tests"]}
-    assert graded["ada"]["total"] == sum(points.values()) == (102 if edited else 100)
-    assert (points["distance.symmetric"], "is_free.next_to_obstacle" in points) == (
-        (6, False) if edited else (3, True))
+    assert graded["ada"]["total"] == sum(points.values()) == 102
+    assert (points["distance.symmetric"], "is_free.next_to_obstacle" in points) == (6, False)
+    assert [t["hidden"] for t in graded["ada"]["tests"] if t["name"] == "solve.start_is_goal"] \
+        == [False]
     assert graded["eve"]["total"] == graded["ada"]["total"] - 2  # bounds_inclusive
 
     # The course's graded cells are worth what the rubric says, and hold its scores.
@@ -143,28 +145,21 @@ def test_the_three_paths_give_the_same_points_and_statuses(tmp_path, monkeypatch
     assert cells == sums
     assert {cell: score for cell, (score, _) in grades(course, "ada").items()} == sums
 
-
-def test_a_course_whose_rubric_changed_after_init_is_not_graded(tmp_path, monkeypatch,
-                                                                 capsys):
-    monkeypatch.setenv(RUBRIC_ENV, "")
-    rubric = edited_rubric(tmp_path)
-    course = generated_course(tmp_path / "course", "--rubric", str(rubric))
-    hand_in(course / "submitted" / "ada" / ASSIGNMENT, "ada")
+    # The course's rubric.toml edited after init: its cells (and gradebook) no
+    # longer fit it, so nothing is graded, and the message says how to mend it.
     kept = course / "rubric.toml"
     assert kept.read_bytes() == rubric.read_bytes()
     text = kept.read_text()
-    # Points moved inside one cell: its total (the gradebook's) is unchanged.
-    kept.write_text(weigh(weigh(text, "distance.symmetric", 6, 5), "distance.fixed_pairs", 4, 5))
+    shutil.rmtree(course / "astar-kit")
     capsys.readouterr()
-    assert astar_kit(["nbgrader", "autograde", str(course)]) == 2
-    err = capsys.readouterr().err
-    assert "astar_distance grades other tests or points than the rubric's" in err
-    assert "astar-kit nbgrader init --force --rubric" in err
-    # A cell's total changed too.
-    kept.write_text(weigh(text, "distance.symmetric", 6, 5))
-    assert astar_kit(["nbgrader", "autograde", str(course)]) == 2
-    assert "astar_distance grades other tests or points" in capsys.readouterr().err
-    assert not (course / "astar-kit").exists()
+    for changed in (weigh(weigh(text, "distance.symmetric", 6, 5), "distance.fixed_pairs", 4, 5),
+                    weigh(text, "distance.symmetric", 6, 5)):  # the cell's total kept, changed
+        kept.write_text(changed)
+        assert astar_kit(["nbgrader", "autograde", str(course), "--force"]) == 2
+        err = capsys.readouterr().err
+        assert "astar_distance grades other tests or points than the rubric's" in err
+        assert "astar-kit nbgrader init --force --rubric" in err
+        assert not (course / "astar-kit").exists()
 
 
 def test_init_refuses_a_bad_rubric_file_by_its_line_and_writes_nothing(tmp_path, capsys):
