@@ -16,10 +16,27 @@ from .replay import Replay
 
 @dataclass(frozen=True)
 class TableRow:
+    """One row of a trace table.
+
+    ``frontier`` holds a ``(state, entry)`` pair per open state: its name and
+    its entry as the table shows it (``B:3``, ``(1,0)(1,5,6)``), so rows are
+    compared and marked entry by entry, never by reading the text back.
+    """
+
     step: int
     popped: str
     g_after: str
-    frontier: str
+    frontier: tuple[tuple[str, str], ...]
+
+    @property
+    def entries(self) -> set[str]:
+        """The frontier's entries, for comparing rows as sets."""
+        return {entry for _, entry in self.frontier}
+
+    def frontier_text(self, bold=lambda state, entry: False) -> str:
+        """The frontier as the table shows it, the entries ``bold(state, entry)`` picks in bold."""
+        return "{" + ", ".join(f"**{entry}**" if bold(state, entry) else entry
+                               for state, entry in self.frontier) + "}"
 
 
 def _num(value) -> str:
@@ -33,9 +50,9 @@ def student_rows(problem: Problem, run: Replay, show_h: bool) -> list[TableRow]:
         popped = "(init)" if row.popped is None else (problem.label(row.popped) or "?")
         g_after = " ".join(f"{problem.label(s)}={_num(v)}" for s, v in row.g.items()
                            if problem.label(s))
-        frontier = ", ".join(_frontier_item(problem, s, g, f, show_h)
-                             for s, (g, f) in row.frontier.items() if problem.label(s))
-        rows.append(TableRow(row.step, popped, g_after, "{" + frontier + "}"))
+        frontier = tuple((problem.label(s), _frontier_item(problem, s, g, f, show_h))
+                         for s, (g, f) in row.frontier.items() if problem.label(s))
+        rows.append(TableRow(row.step, popped, g_after, frontier))
     return rows
 
 
@@ -49,11 +66,11 @@ def _frontier_item(problem: Problem, s, g, f, show_h: bool) -> str:
 
 def dijkstra_lesson_rows() -> list[TableRow]:
     """Chapter 3's table in the same columns."""
-    rows = [TableRow(0, "(init)", "S=0", "{S:0}")]
+    rows = [TableRow(0, "(init)", "S=0", (("S", "S:0"),))]
     for r in lesson.DIJKSTRA_TABLE:
         g_after = " ".join(f"{n}={v:g}" for n, v in r["g_after"].items())
-        frontier = ", ".join(f"{n}:{v:g}" for n, v in r["frontier_after"].items())
-        rows.append(TableRow(r["step"], r["pop"], g_after, "{" + frontier + "}"))
+        frontier = tuple((n, f"{n}:{v:g}") for n, v in r["frontier_after"].items())
+        rows.append(TableRow(r["step"], r["pop"], g_after, frontier))
     return rows
 
 
@@ -68,9 +85,9 @@ def astar_lesson_rows() -> list[TableRow]:
             g_seen[cell] = g
         popped = "(init)" if r["pop"] is None else f"({r['pop'][0]},{r['pop'][1]})"
         g_after = " ".join(f"({c[0]},{c[1]})={v:g}" for c, v in g_seen.items())
-        frontier = ", ".join(f"({c[0]},{c[1]})({g},{h},{f})"
-                             for c, (g, h, f) in r["open_after"].items())
-        rows.append(TableRow(r["iter"], popped, g_after, "{" + frontier + "}"))
+        frontier = tuple((f"({c[0]},{c[1]})", f"({c[0]},{c[1]})({g},{h},{f})")
+                         for c, (g, h, f) in r["open_after"].items())
+        rows.append(TableRow(r["iter"], popped, g_after, frontier))
     return rows
 
 
@@ -80,14 +97,9 @@ def first_difference(mine: list[TableRow], theirs: list[TableRow]) -> int | None
         if i >= len(mine) or i >= len(theirs):
             return i
         a, b = mine[i], theirs[i]
-        if a.popped != b.popped or _items(a.frontier) != _items(b.frontier):
+        if a.popped != b.popped or a.entries != b.entries:
             return i
     return None
-
-
-def _items(frontier: str) -> set[str]:
-    inner = frontier.strip("{}")
-    return {part.strip() for part in inner.split(", ") if part.strip()}
 
 
 def render(mine: list[TableRow], theirs: list[TableRow], marked: int | None,
@@ -117,29 +129,18 @@ def _cells(a: TableRow | None, b: TableRow | None, bold: bool, flagged: str | No
     """The popped and frontier cells of one row pair, differences in bold when ``bold``."""
     pop_a, pop_b = (a.popped if a else "-"), (b.popped if b else "-")
     if not bold:
-        return (pop_a, pop_b), (a.frontier if a else "-", b.frontier if b else "-")
+        return (pop_a, pop_b), (a.frontier_text() if a else "-", b.frontier_text() if b else "-")
     if a and b and pop_a != pop_b:
         pop_a, pop_b = f"**{pop_a}**", f"**{pop_b}**"
-    items_a = _items(a.frontier) if a else set()
-    items_b = _items(b.frontier) if b else set()
-    front_a = _marked(a.frontier, items_a - items_b, flagged) if a else "-"
-    front_b = _marked(b.frontier, items_b - items_a, flagged) if b else "-"
+    items_a, items_b = (a.entries if a else set()), (b.entries if b else set())
+    front_a = _marked(a, items_a - items_b, flagged) if a else "-"
+    front_b = _marked(b, items_b - items_a, flagged) if b else "-"
     return (pop_a, pop_b), (front_a, front_b)
 
 
-def _marked(frontier: str, differing: set[str], flagged: str | None) -> str:
-    def bold(part: str) -> bool:
-        return part in differing or (flagged is not None and _state_of(part) == flagged)
-
-    parts = [p.strip() for p in frontier.strip("{}").split(", ") if p.strip()]
-    return "{" + ", ".join(f"**{p}**" if bold(p) else p for p in parts) + "}"
-
-
-def _state_of(item: str) -> str:
-    """The state's name in a frontier entry: ``B`` of ``B:3``, ``(1,0)`` of ``(1,0)(1,5,6)``."""
-    if item.startswith("("):
-        return item[: item.index(")") + 1]
-    return item.split(":")[0]
+def _marked(row: TableRow, differing: set[str], flagged: str | None) -> str:
+    """The row's frontier with the ``differing`` entries and ``flagged``'s entry in bold."""
+    return row.frontier_text(lambda state, entry: entry in differing or state == flagged)
 
 
 def difference(mine: list[TableRow], theirs: list[TableRow], marked: int | None) -> str:
@@ -156,8 +157,7 @@ def difference(mine: list[TableRow], theirs: list[TableRow], marked: int | None)
     said = []
     if a.popped != b.popped:
         said.append(f"you popped {a.popped} where the lesson pops {b.popped}")
-    only_a = _items(a.frontier) - _items(b.frontier)
-    only_b = _items(b.frontier) - _items(a.frontier)
+    only_a, only_b = a.entries - b.entries, b.entries - a.entries
     if only_a or only_b:
         said.append(f"your frontier has {_listed(only_a)} where the lesson's has "
                     f"{_listed(only_b)}")
