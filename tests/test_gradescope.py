@@ -67,7 +67,8 @@ def test_bundle_layout(bundle):
         assert (bundle / script).read_text().startswith("#!/usr/bin/env bash")
     with zipfile.ZipFile(bundle / wheel_name()) as wheel:
         inside = set(wheel.namelist())
-    for needed in ("autograder/judge/rubric.py", "autograder/probe/session.py",
+    for needed in ("autograder/judge/rubric.py", "autograder/judge/rubric.toml",
+                   "autograder/probe/session.py",
                    "autograder/probe/confinement/confine.py", "autograder/limits.py",
                    "autograder/resources/given/P1_astar.py",
                    "autograder/resources/canonical/is_free.py",
