@@ -14,8 +14,9 @@ _COLLECTED = pytest.StashKey[int]()
 # Every public check takes well under a second with a correct planner; on a
 # slow or busy machine, set PUBLIC_CHECK_SECONDS to give each check more.
 BUDGET_SECONDS = float(os.environ.get("PUBLIC_CHECK_SECONDS", "5"))
-# Importing numpy and matplotlib alone can take seconds on a laptop.
-IMPORT_SECONDS = max(30.0, BUDGET_SECONDS)
+# Importing numpy and matplotlib alone can take seconds on a laptop: the
+# import gets six checks' worth (30 s by default).
+IMPORT_SECONDS = 6 * BUDGET_SECONDS
 
 
 class TimedOut(BaseException):

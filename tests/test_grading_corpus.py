@@ -201,9 +201,10 @@ def test_a_search_that_is_not_astar_costs_more_than_a_slip_in_the_path(graded):
                                  "weighted_heuristic")) == 8 > slips
 
 
-# Two seeds of per-submission worlds (judge/placement.py) on every run; the
-# closing note of the issue records the same under 20 seeds.
-SEEDS = (3, 2**33 + 5)
+# One seed of per-submission worlds (judge/placement.py) on every run, beside
+# the fixed worlds of the tests above; benchmarks/seed_invariance.py measures
+# the same under 20 seeds.
+SEEDS = (2**33 + 5,)
 
 
 @pytest.fixture(scope="module")

@@ -1,10 +1,10 @@
 """The whole nbgrader cycle, with nbgrader's real commands, a local exchange and fake students.
 
-Five students submit through the exchange: alice hands in the reference
-solution, bob the untouched skeleton, carol the reference with a Manhattan
-heuristic (after the due date, at 10 % a day), dave the reference with a
-squared distance and a notebook whose autograded cells he edited, deleted,
-re-pointed and stripped of their metadata, plus a cell that patches
+Five students submit through the exchange: bob hands in the untouched
+skeleton, carol the reference with a Manhattan heuristic (after the due
+date, at 10 % a day), dave the reference with a squared distance and a
+notebook whose autograded cells he edited, deleted, re-pointed and
+stripped of their metadata, plus a cell that patches
 ``subprocess.run`` and prints the judge's source, and nora the reference
 without the notebook (she deleted it), and pat a solve() that forgets to
 update came_from when g improves. nbgrader must restore every graded
@@ -82,8 +82,8 @@ SQUARED = patched(
     "return float(np.linalg.norm(np.asarray(x1, dtype=float) - np.asarray(x2, dtype=float)))",
     "return float(np.sum((np.asarray(x1, dtype=float) - np.asarray(x2, dtype=float)) ** 2))")
 # student -> the P1_astar.py they hand in (None: they submit what they fetched)
-MODULES = {"alice": REFERENCE, "bob": None, "carol": MANHATTAN, "dave": SQUARED,
-           "nora": REFERENCE, "pat": source_of("parent_not_updated")}
+MODULES = {"bob": None, "carol": MANHATTAN, "dave": SQUARED, "nora": REFERENCE,
+           "pat": source_of("parent_not_updated")}
 TAMPERER = "dave"
 LATE = "carol"  # submits after the due date, which is set once the others have submitted
 NOTEBOOKLESS = "nora"  # deletes sim_astar.ipynb and submits P1_astar.py alone
@@ -307,7 +307,7 @@ def test_every_cell_scores_the_kits_subtotal(cycle):
 def test_autograde_graded_each_students_own_file(cycle):
     assert cycle.expected["bob"].total == 0
     assert float(cycle.grades["bob"]["score"]) == 0  # the skeleton, not source/'s copy
-    assert cycle.expected["alice"].total == 100
+    assert cycle.expected[NOTEBOOKLESS].total == 100
     scores = {s: float(row["score"]) for s, row in cycle.grades.items()}
     assert 0 < scores["carol"] < 100 and 0 < scores["dave"] < 100
     for student in MODULES:

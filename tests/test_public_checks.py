@@ -18,10 +18,11 @@ SUMMARY = re.compile(r"These were the (\d+) public checks only\. More checks, wh
                      r"not see, run when your submission is graded\.")
 
 
-def public_checks(folder: Path) -> subprocess.CompletedProcess:
+def public_checks(folder: Path, **extra: str) -> subprocess.CompletedProcess:
     """Run plain ``pytest`` in ``folder`` as a student would, in a clean process."""
     env = {key: value for key, value in os.environ.items() if not key.startswith("PYTEST_")}
     env["MPLBACKEND"] = "Agg"
+    env.update(extra)
     return subprocess.run([sys.executable, "-m", "pytest", "-p", "no:cacheprovider"],
                           cwd=folder, env=env, capture_output=True, text=True, timeout=300)
 
@@ -150,9 +151,10 @@ def test_the_readme_commands_install_and_check_in_a_fresh_venv_without_the_kit(r
 
 def test_a_file_that_never_finishes_importing_is_stopped_too(release):
     (release / "P1_astar.py").write_text("while True:\n    pass\n")
-    result = public_checks(release)
+    # A 1 s check budget gives the import 6 s (30 s by default), so the wait is short.
+    result = public_checks(release, PUBLIC_CHECK_SECONDS="1")
     assert result.returncode == 2
-    assert ("importing P1_astar.py did not finish within 30 s and was stopped: is there code "
+    assert ("importing P1_astar.py did not finish within 6 s and was stopped: is there code "
             "at the top level of the file (outside the class) that never ends?") in result.stdout
     assert "The public checks could not even be loaded" in result.stdout
 
