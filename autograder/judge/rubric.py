@@ -129,11 +129,10 @@ def weighed(tests: tuple[Test, ...], entries: dict[str, Entry]) -> tuple[Test, .
     names = [test.name for test in tests]
     missing = [name for name in names if name not in entries]
     unused = [name for name in entries if name not in names]
-    if missing or unused:
-        raise TableError(f"{TABLE} and autograder/judge/checks/ disagree: "
-                         + "; ".join(filter(None, (
-                             missing and f"no entry for {', '.join(missing)}",
-                             unused and f"no check for {', '.join(unused)}"))))
+    problems = ([f"no entry for {', '.join(missing)}"] if missing else []) + (
+        [f"no check for {', '.join(unused)}"] if unused else [])
+    if problems:
+        raise TableError(f"{TABLE} and autograder/judge/checks/ disagree: {'; '.join(problems)}")
     return tuple(replace(test, points=entries[test.name].points,
                           hidden=entries[test.name].hidden, summary=entries[test.name].summary)
                  for test in tests)
