@@ -7,6 +7,9 @@ here, so another year's file name or a renamed stub is one edit.
 
 from __future__ import annotations
 
+from importlib import resources
+from pathlib import Path
+
 FILENAME = "P1_astar.py"  # the file a student hands in
 MODULE = FILENAME.removesuffix(".py")
 CLASS = "AStar"
@@ -17,3 +20,13 @@ STUBS = ("is_free", "distance", "get_neighbors", "solve")
 CALL_STUBS = ("is_free", "distance", "get_neighbors")
 # The rubric's groups: one per stub, then all four together.
 GROUPS = (*STUBS, "integration")
+
+
+def resource_path(*parts: str) -> Path:
+    """A file of the kit's own copy of the assignment, under ``autograder/resources``.
+
+    ``given/`` holds the released skeleton and utils (the given code the
+    probe runs), ``canonical/`` the reference call stubs (one file each);
+    ``astar-kit release`` writes both.
+    """
+    return Path(str(resources.files("autograder").joinpath("resources", *parts)))

@@ -35,9 +35,9 @@ MAX_SHOWN = 200  # pairs listed and given a page; past that the summary counts t
 
 def skeleton_source() -> bytes:
     """The released skeleton, as the kit keeps it (``resources/given``)."""
-    from autograder.sandbox.workdir import resource_path
+    from autograder.assignment import FILENAME, resource_path
 
-    return resource_path("given", "P1_astar.py").read_bytes()
+    return resource_path("given", FILENAME).read_bytes()
 
 
 def similarity_section(out: Path, submissions: Iterable[Submission], records: list[dict],

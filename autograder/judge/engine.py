@@ -13,11 +13,10 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cache
 
-from autograder.assignment import CALL_STUBS, STUBS
+from autograder.assignment import CALL_STUBS, FILENAME, STUBS, resource_path
 from autograder.limits import Limits
 from autograder.probe.compose import GIVEN_ATTRIBUTES
 from autograder.sandbox.runner import RunOutcome, run_request
-from autograder.sandbox.workdir import resource_path
 
 from . import validate
 from .checks.common import raised_text
@@ -300,12 +299,12 @@ def load_error_message(load_error: dict) -> str:
     kind, error = load_error.get("kind"), load_error.get("error") or {}
     detail = f"{error.get('type')}: {error.get('message')}"
     return {
-        "syntax_error": f"P1_astar.py has a syntax error ({detail}).",
-        "import_error": f"importing P1_astar.py raised {raised_text(error)}.",
+        "syntax_error": f"{FILENAME} has a syntax error ({detail}).",
+        "import_error": f"importing {FILENAME} raised {raised_text(error)}.",
         "missing_class": f"{error.get('message')}.",
         "crashed": f"the process importing the submission ended early "
                    f"({error.get('message')}).",
-        "timeout": "importing P1_astar.py did not finish in time (code at module level "
+        "timeout": f"importing {FILENAME} did not finish in time (code at module level "
                    "that never ends?).",
     }.get(kind, f"the submission could not be loaded ({detail}).")
 

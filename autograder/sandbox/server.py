@@ -51,10 +51,8 @@ def preload_given() -> None:
     holds), under the names the probe looks for, instead of compiling them
     again per run.
     """
-    from autograder.assignment import FILENAME
+    from autograder.assignment import FILENAME, resource_path
     from autograder.probe.session import GIVEN_MODULE, load_module
-
-    from .workdir import resource_path
 
     load_module("utils", str(resource_path("given", "utils.py")))
     load_module(GIVEN_MODULE, str(resource_path("given", FILENAME)))

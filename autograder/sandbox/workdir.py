@@ -12,10 +12,9 @@ import os
 import shutil
 import tempfile
 import threading
-from importlib import resources
 from pathlib import Path
 
-from autograder.assignment import FILENAME
+from autograder.assignment import FILENAME, resource_path
 
 SUBMISSION = FILENAME
 GIVEN = "astar_kit_given.py"
@@ -23,11 +22,6 @@ PARENT_ENV = "ASTAR_KIT_SANDBOX_PARENT"
 
 _parent: dict[int, Path] = {}
 _lock = threading.Lock()
-
-
-def resource_path(*parts: str) -> Path:
-    """Return the path of a file shipped in ``autograder/resources``."""
-    return Path(str(resources.files("autograder").joinpath("resources", *parts)))
 
 
 def new_sandbox_parent() -> Path:
