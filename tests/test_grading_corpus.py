@@ -19,10 +19,14 @@ from corpus.variants import RUBRIC, VARIANTS
 from autograder.grade.records import record_of
 from autograder.grade.submission import Submission
 from autograder.judge.checks.common import fmt_state, fmt_value, returned_text
-from autograder.judge.engine import grade_source
+from autograder.judge.checks.solve import optimal_cost, problem_of
+from autograder.judge.engine import _kit_failure, grade_source
+from autograder.judge.evidence import READERS, unwritten
 from autograder.judge.misconceptions import CATALOGUE, candidates
+from autograder.judge.paths import check_path
 from autograder.judge.rubric import all_tests
 from autograder.judge.rubric_doc import bug_costs
+from autograder.judge.worlds import OPTIMAL
 from autograder.sandbox.pool import ServerPool
 
 RUBRIC_PAGE = Path(__file__).resolve().parents[1] / "docs" / "rubric.md"
@@ -181,6 +185,32 @@ def test_a_failed_test_says_what_was_expected(graded):
         for test in graded[name].tests:
             if test.score < test.max_score:
                 assert len(test.output) > 60, (name, test.name, test.output)
+
+
+def evidence_no_sample_writes() -> list[dict]:
+    """Evidence of two verdicts no sample can give, from the kit's own writers.
+
+    No sample may make the kit fail; and every world a solve runs on has a
+    dyadic resolution and start, so no sample's path drifts a rounding error
+    off the grid (``test_diagnosis`` drifts one by hand, as here).
+    """
+    world = OPTIMAL[0.125]
+    path = problem_of(world).oracle.optimal_path()
+    x, y = path[3]
+    drifted = [*path[:3], (x + 1e-12, y), *path[4:]]
+    return [_kit_failure("a fault of the kit").evidence,
+            check_path(problem_of(world), [list(s) for s in drifted], optimal_cost(world)).evidence]
+
+
+def test_every_evidence_key_a_reader_declares_is_written_on_some_variant(graded):
+    # The readers of a test's evidence, imported so that their declarations are in READERS.
+    import autograder.feedback.report
+    import autograder.grade.similarity
+    import autograder.judge.checks.diagnose_solve
+    import autograder.judge.engine  # noqa: F401
+
+    evidences = [test.evidence for result in graded.values() for test in result.tests]
+    assert unwritten(READERS, evidences + evidence_no_sample_writes()) == {}
 
 
 def test_the_rubric_page_shows_what_a_fresh_grading_of_the_corpus_costs(graded):

@@ -27,6 +27,7 @@ from pathlib import Path
 import jinja2
 import mistune
 
+from autograder.judge.evidence import declare
 from autograder.judge.placement import shifted
 from autograder.judge.rubric import GROUPS
 from autograder.judge.worlds import by_name
@@ -36,6 +37,8 @@ from .pictures import run_picture
 from .priorities import fix_first
 
 ALWAYS_PICTURED = "integration.hw2_simple"
+# What a picture of a run needs (written by solve's checks, run_picture_facts).
+EVIDENCE_READ = declare(__name__, {"world", "shift", "path", "expanded"})
 _markdown = mistune.create_markdown(escape=True, plugins=["table"])
 _templates = jinja2.Environment(
     loader=jinja2.PackageLoader("autograder.feedback", "templates"),

@@ -54,6 +54,8 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from itertools import combinations
 
+from autograder.judge.evidence import declare
+
 K = 12                  # tokens per k-gram: about two lines of code
 WINDOW = 6              # winnowing window, in k-grams
 MIN_FINGERPRINTS = 2    # shared fingerprints that make a pair a candidate...
@@ -64,6 +66,8 @@ MIN_SHARED = 60         # own tokens each side must share (a short file proves l
 COMMON_SHARE = 0.1      # a k-gram in more than this share of the files is common...
 COMMON_FLOOR = 25       # ...and in more than this many: a small ring of copiers stays seen
 MAX_REPAIRS = 20        # syntax errors mended before a file is given up
+# Where a failing test's replay left A* (solve's checks, replayed()).
+EVIDENCE_READ = declare(__name__, {"replay", "state", "step"})
 
 STRONG, WEAK = "strong", "weak"
 

@@ -21,6 +21,7 @@ from autograder.sandbox.workdir import resource_path
 
 from . import validate
 from .checks.common import raised_text
+from .evidence import declare
 from .gates import CALL_GROUPS, constant_answer
 from .misconceptions import STUB_OF, describe
 from .misconceptions import name as name_misconception
@@ -33,6 +34,8 @@ Runner = Callable[[bytes, dict, Limits], RunOutcome]
 CANONICAL = CALL_STUBS
 # The stubs taken from the student in each group's run: its own, or all four.
 STUDENT_STUBS = {**{stub: (stub,) for stub in STUBS}, "integration": STUBS}
+# grader_error is written here (_kit_failure), missing by the checks (checks/common.py).
+EVIDENCE_READ = declare(__name__, {"grader_error", "missing"})
 # Status of a whole submission, most serious first.
 STATUS_ORDER = ("grader_error", "syntax_error", "import_error", "missing_class", "crashed",
                 "timeout", "missing_method", "ok")

@@ -8,11 +8,18 @@ was observed.
 
 from __future__ import annotations
 
+from ..evidence import declare
 from ..labels import FORM_MISCONCEPTION, form_evidence, heuristic_form
 from ..misconceptions import either, name
 from ..problems import Problem, State
 from ..replay import Replay, close, decode_labels, decode_states
 from .common import fmt_state
+
+# The replay's facts (``from_replay``, which solve's checks copy into the test's
+# evidence) and the path's (``from_path``).
+EVIDENCE_READ = declare(__name__, {
+    "state", "seen", "expected", "closed", "all_fifo", "f_popped", "better", "f_better",
+    "mid_expansion", "path_problem", "near_grid"})
 
 
 def labels_at(observation: dict, step: int | None) -> tuple[dict, dict]:
