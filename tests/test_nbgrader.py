@@ -132,11 +132,23 @@ def test_graded_cells_get_the_long_timeout_and_the_others_a_short_one():
     assert cells.execute_timeout(driver) == cells.DRIVER_TIMEOUT < cells.CELL_TIMEOUT
 
 
-def test_run_cell_caps_sources_like_the_batch_grader():
-    import autograder.grade.batch as batch
+@pytest.mark.parametrize("how", ["too large", "unreadable"])
+def test_run_cell_reads_a_file_as_the_batch_grader_does(tmp_path, how):
+    from autograder.grade.records import grade_one
+    from autograder.grade.submission import MAX_SOURCE_BYTES, Submission
+    from autograder.sandbox.limits import Limits
 
-    records = sys.modules.get("autograder.grade.records", batch)  # where the batch keeps it
-    assert run_cell.MAX_SOURCE_BYTES == records.MAX_SOURCE_BYTES
+    path = tmp_path / "P1_astar.py"
+    if how == "too large":
+        path.write_bytes(b"#" * (MAX_SOURCE_BYTES + 1))
+    else:
+        path.mkdir()  # a folder: reading it fails
+    batch = grade_one(Submission("ada", path, str(path)), Limits())
+    cell = run_cell.grade_group("distance", path)
+    assert (cell.status, cell.message) == (batch["status"], batch["message"])
+    assert cell.status == "no_submission" and str(path.name) in cell.message
+    assert [t.output for t in cell.tests] == [t["output"] for t in batch["tests"]
+                                              if t["stub"] == "distance"]
 
 
 def test_run_cell_scores_a_missing_file_zero(tmp_path, capsys):

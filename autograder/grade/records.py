@@ -22,7 +22,7 @@ from autograder.sandbox.limits import Limits
 from autograder.sandbox.runner import run_request
 
 from .late import as_record
-from .submission import MAX_SOURCE_BYTES, Submission
+from .submission import NO_SOURCE, Submission, read_source
 
 
 def rubric_version() -> str:
@@ -32,16 +32,10 @@ def rubric_version() -> str:
 
 
 def source_of(submission: Submission) -> tuple[bytes | None, str | None]:
-    """The submission's bytes, or the reason it has none."""
+    """The submission's bytes, or the reason it has none (``submission.read_source``)."""
     if submission.path is None:
         return None, submission.problem
-    try:
-        size = submission.path.stat().st_size
-        if size > MAX_SOURCE_BYTES:
-            return None, f"{submission.path.name} is larger than the 1 MiB limit"
-        return submission.path.read_bytes(), None
-    except OSError as error:
-        return None, f"cannot read {submission.path}: {error.strerror}"
+    return read_source(submission.path)
 
 
 def digest(source: bytes | None) -> str | None:
@@ -61,7 +55,7 @@ def grade_one(submission: Submission, limits: Limits, runner: Runner = run_reque
     source, problem = source_of(submission)
     seed = None
     if source is None:
-        result = empty_result(submission.student, "no_submission", problem)
+        result = empty_result(submission.student, NO_SOURCE, problem)
     else:
         seed = None if secret is None else seed_for(secret, submission.student, source)
         try:
@@ -78,11 +72,15 @@ def grade_one(submission: Submission, limits: Limits, runner: Runner = run_reque
                         "missing": missing_layers(limits, result.layers)}}
 
 
-def empty_result(student: str, status: str, problem: str) -> SubmissionResult:
-    """A result with every test at 0, for a student with nothing to grade."""
-    tests = [TestResult(t.name, t.stub, 0.0, t.points, f"Not graded: {problem}.", t.hidden)
-             for t in tests_in_force()]
-    return SubmissionResult(student, status, problem, tests)
+def empty_result(student: str, status: str, problem: str, tests=None) -> SubmissionResult:
+    """A result with every test at 0, for a student with nothing to grade.
+
+    ``tests`` are the rubric tests it has (all those in force by default).
+    """
+    tests = tests_in_force() if tests is None else tests
+    zeros = [TestResult(t.name, t.stub, 0.0, t.points, f"Not graded: {problem}.", t.hidden)
+             for t in tests]
+    return SubmissionResult(student, status, problem, zeros)
 
 
 def record_of(submission: Submission, source: bytes | None, result: SubmissionResult,

@@ -18,6 +18,8 @@ MAX_SOURCE_BYTES = 1024 * 1024
 # download: P1_astar-1.py, P1_astar (2).py, p1_astar.py.
 RENAMED = re.compile(r"p1_astar(?:-\d+| ?\(\d+\))?\.py", re.IGNORECASE)
 IGNORED_DIRS = {"__MACOSX", ".ipynb_checkpoints", "__pycache__", ".git"}
+# The status of a student whose file cannot be graded: none, too large, unreadable.
+NO_SOURCE = "no_submission"
 
 
 class InputError(Exception):
@@ -63,6 +65,32 @@ class Submission:
     time_source: str | None = None
     late_mark: str | None = None
     late: Lateness | None = None
+
+
+def read_source(path: Path) -> tuple[bytes | None, str | None]:
+    """The bytes of the file to grade, or None and why it cannot be graded.
+
+    The one reader of a submission's file, for the batch, Gradescope and
+    nbgrader's cells alike, so an oversized or unreadable file is told the
+    same everywhere (status :data:`NO_SOURCE`, this message).
+
+    Parameters
+    ----------
+    path : Path
+        The ``P1_astar.py`` to grade.
+
+    Returns
+    -------
+    tuple of (bytes or None, str or None)
+        The bytes and None, or None and the reason, a sentence without its
+        full stop (``P1_astar.py is larger than the 1 MiB limit``).
+    """
+    try:
+        if path.stat().st_size > MAX_SOURCE_BYTES:
+            return None, f"{path.name} is larger than the 1 MiB limit"
+        return path.read_bytes(), None
+    except OSError as error:
+        return None, f"cannot read {path}: {error.strerror}"
 
 
 def safe_id(name: str) -> str:

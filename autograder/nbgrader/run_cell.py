@@ -16,8 +16,9 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from autograder.grade.submission import MAX_SOURCE_BYTES
-from autograder.judge.engine import SubmissionResult, TestResult, grade_source
+from autograder.grade.records import empty_result
+from autograder.grade.submission import NO_SOURCE, read_source
+from autograder.judge.engine import SubmissionResult, grade_source
 from autograder.judge.rubric import GROUPS, Test, all_tests
 
 from . import summary
@@ -28,14 +29,14 @@ def tests_of(group: str) -> tuple[Test, ...]:
     return tuple(test for test in all_tests() if test.stub == group)
 
 
-def read_submission(path: Path) -> tuple[bytes | None, str]:
-    """Return the file's bytes and ``"ok"``, or None and why it cannot be graded."""
-    try:
-        if path.stat().st_size > MAX_SOURCE_BYTES:
-            return None, "too_large"
-        return path.read_bytes(), "ok"
-    except OSError:
-        return None, "no_submission"
+def read_submission(path: Path) -> tuple[bytes | None, str | None]:
+    """Return the file's bytes, or None and why it cannot be graded.
+
+    The batch's reader (``grade.submission.read_source``), so an oversized or
+    unreadable file gets the same status and message in the cell as in
+    ``astar-kit grade``.
+    """
+    return read_source(path)
 
 
 def grade_group(group: str, path: Path) -> SubmissionResult:
@@ -43,8 +44,7 @@ def grade_group(group: str, path: Path) -> SubmissionResult:
     tests = tests_of(group)
     source, problem = read_submission(path)
     if source is None:
-        zeros = [TestResult(t.name, t.stub, 0.0, t.points, "", t.hidden) for t in tests]
-        return SubmissionResult("notebook", problem, problem, zeros)
+        return empty_result("notebook", NO_SOURCE, problem, tests)
     return grade_source("notebook", source, tests=tests)
 
 
