@@ -103,7 +103,7 @@ def grade(klass: Path, limits: Limits, jobs: int) -> tuple[float, float, dict[st
         started, cpu = time.perf_counter(), cpu_seconds()
         records = run_batch(submissions, Path(out), jobs=jobs, force=True, limits=limits)
         seconds, cpu = time.perf_counter() - started, cpu_seconds() - cpu
-    return seconds, cpu, {r["student"]: r["total"] for r in records}
+    return seconds, cpu, {r.student: r.total for r in records}
 
 
 def paired(klass: Path, modes: dict[str, Limits], rounds: int) -> dict[str, list[float]]:

@@ -154,7 +154,7 @@ def compare_isolation(count: int, servers: ServerPool) -> dict:
         for name, runner in runners.items():
             cpu_before = time.process_time() + process_cpu(server)
             started = time.perf_counter()
-            totals[name].add(grade_one(submission, Limits(), runner)["total"])
+            totals[name].add(grade_one(submission, Limits(), runner).total)
             wall[name].append(time.perf_counter() - started)
             cpu[name].append(time.process_time() + process_cpu(server) - cpu_before)
     if totals["floor"] != totals["warm"] or len(totals["floor"]) != 1:

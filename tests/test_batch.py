@@ -21,6 +21,8 @@ from corpus.materialize import materialize
 
 from autograder.grade.batch import run_batch
 from autograder.grade.discover import discover
+from autograder.grade.outputs import dumps
+from autograder.grade.record import GradingRecord
 from autograder.grade.submission import Submission
 from autograder.grade.workers import WorkerPool
 from autograder.sandbox.limits import Limits
@@ -115,6 +117,45 @@ def test_rerun_skips_finished_students_and_force_regrades(small_class, serial_ou
     run_batch(submissions, out, jobs=2, force=True,
               progress=lambda s, record: seen.append(record is None))
     assert seen == [False] * len(submissions)
+
+
+def test_a_record_read_back_is_written_back_byte_for_byte(serial_out):
+    for path in sorted(serial_out.glob("*/grading.json")):
+        text = path.read_text()
+        assert dumps(GradingRecord.from_json(json.loads(text)).to_json()) == text, path
+
+
+# A torn file, a file that is no record, and records of an older shape (a key
+# gone, a test without its stub) of the very same file and rubric.
+BROKEN_RECORDS = {
+    "torn": lambda text: text[: len(text) // 2],
+    "a list": lambda text: "[]",
+    "no subtotals": lambda text: json.dumps(
+        {k: v for k, v in json.loads(text).items() if k != "subtotals"}),
+    "a test without stub": lambda text: json.dumps({**json.loads(text), "tests": [
+        {k: v for k, v in t.items() if k != "stub"} for t in json.loads(text)["tests"]]}),
+}
+
+
+@pytest.mark.parametrize("how", sorted(BROKEN_RECORDS))
+def test_a_broken_or_older_record_is_regraded_on_resume(small_class, serial_out, tmp_path,
+                                                        how):
+    out = tmp_path / "out"
+    for name in ("reference", "skeleton"):
+        (out / name).mkdir(parents=True)
+        for file in ("grading.json", "results.json"):
+            (out / name / file).write_bytes((serial_out / name / file).read_bytes())
+    record = out / "skeleton" / "grading.json"
+    record.write_text(BROKEN_RECORDS[how](record.read_text()))
+    graded = []
+    submissions = [s for s in discover([str(small_class)]).submissions
+                   if s.student in ("reference", "skeleton")]
+    run_batch(submissions, out, jobs=1, force=False,
+              progress=lambda s, record: graded.append(s.student) if record else None)
+    assert graded == ["skeleton"]
+    assert (out / "skeleton" / "grading.json").read_text().startswith("{")
+    assert ((out / "skeleton" / "results.json").read_bytes()
+            == (serial_out / "skeleton" / "results.json").read_bytes())
 
 
 def test_a_changed_file_is_regraded(small_class, serial_out, tmp_path):
@@ -258,12 +299,12 @@ def test_a_worker_that_dies_costs_one_grader_error_row_and_is_replaced(tmp_path)
                 time.sleep(0.02)  # a probe runs: the worker is grading the slow student
             worker.process.kill()
             record, files = future.result(timeout=60)
-        assert record["student"] == slow.student and record["status"] == "grader_error"
-        assert "grading worker died" in record["message"] and "results.json" in files
+        assert record.student == slow.student and record.status == "grader_error"
+        assert "grading worker died" in record.message and "results.json" in files
         (replacement,) = list(pool.idle.queue)
         assert replacement is not worker and replacement.alive
         record, _ = pool.grade(reference, Limits(), "visible")
-        assert (record["status"], record["total"]) == ("ok", 100)
+        assert (record.status, record.total) == ("ok", 100)
     finally:
         pool.close()
 
@@ -279,8 +320,8 @@ def test_feedback_that_cannot_be_drawn_keeps_the_row_and_the_scores(monkeypatch)
     monkeypatch.setattr(workers, "student_files", broken_pages)
     with ServerPool(1) as servers:
         record, files = workers.grade(reference, Limits(), "visible", servers.run)
-    assert (record["status"], record["total"]) == ("grader_error", 100)
-    assert "feedback pages could not be drawn (RuntimeError: no font)" in record["message"]
+    assert (record.status, record.total) == ("grader_error", 100)
+    assert "feedback pages could not be drawn (RuntimeError: no font)" in record.message
     assert json.loads(files["results.json"])["score"] == 100
     assert list(files) == ["results.json"]
 
@@ -301,15 +342,15 @@ def test_a_student_whose_judging_runs_out_of_cpu_gets_a_row_and_the_worker_goes_
 
     record, files = workers.grade(reference, Limits(), "visible", endless_judging,
                                   cpu_seconds=0.5)
-    assert (record["status"], record["total"]) == ("judge_budget", 0)
-    assert record["message"] == ("judging this submission ran out of the grader's CPU time "
+    assert (record.status, record.total) == ("judge_budget", 0)
+    assert record.message == ("judging this submission ran out of the grader's CPU time "
                                  "budget (what it returned was too large to judge); nothing "
                                  "was graded")
-    assert record["source_sha256"] is not None
+    assert record.source_sha256 is not None
     assert json.loads(files["results.json"])["score"] == 0
     with ServerPool(1) as servers:  # the same process grades the next student as usual
         again, _ = workers.grade(reference, Limits(), "visible", servers.run)
-    assert (again["status"], again["total"]) == ("ok", 100)
+    assert (again.status, again.total) == ("ok", 100)
 
 
 def test_a_student_whose_judging_runs_out_of_memory_gets_a_row():
@@ -321,5 +362,5 @@ def test_a_student_whose_judging_runs_out_of_memory_gets_a_row():
         raise MemoryError
 
     record, _ = workers.grade(reference, Limits(), "visible", greedy_judging)
-    assert (record["status"], record["total"]) == ("judge_budget", 0)
-    assert "memory budget" in record["message"]
+    assert (record.status, record.total) == ("judge_budget", 0)
+    assert "memory budget" in record.message

@@ -9,6 +9,7 @@ is run in test_nbgrader_cycle.py.
 from __future__ import annotations
 
 import base64
+import dataclasses
 import html
 import io
 import json
@@ -23,6 +24,7 @@ from traitlets.config import Config
 
 from autograder.feedback.report import stub_section
 from autograder.grade.outputs import RECORD, dumps
+from autograder.grade.record import GradingRecord, TestEntry
 from autograder.grade.records import grade_one
 from autograder.grade.submission import Submission
 from autograder.nbgrader import cell_feedback
@@ -67,8 +69,8 @@ def pictures(fragment: str) -> list[Image.Image]:
     return decoded
 
 
-def failing(record: dict, stub: str) -> list[dict]:
-    return [t for t in record["tests"] if t["stub"] == stub and t["score"] < t["max_score"]]
+def failing(record: GradingRecord, stub: str) -> list[TestEntry]:
+    return [t for t in record.tests if t.stub == stub and t.score < t.max_score]
 
 
 # -- stub_section ------------------------------------------------------------------------
@@ -82,8 +84,8 @@ def test_a_stub_section_explains_each_failure_as_the_feedback_page_does(records)
     # the trace table, with the row where the search departs from the lesson's
     assert re.search(r"<tr>\s*<td>-&gt;</td>\s*<td>2</td>\s*<td>A</td>", section)
     for test in failing(record, "solve"):
-        assert f'id="{test["name"]}" open' in section
-        assert visible_text(test["output"].split("\n\n")[0]) in text
+        assert f'id="{test.name}" open' in section
+        assert visible_text(test.output.split("\n\n")[0]) in text
     shots = pictures(section)
     assert shots and all(image.format == "PNG" and image.size[0] > 100 for image in shots)
     assert "is_free.inside" not in section  # another stub's test
@@ -103,16 +105,16 @@ def test_after_published_a_hidden_test_is_pass_fail_and_points_only(records):
     assert MISCONCEPTION not in text and "<table>" not in section
     assert "<img" not in section
     for test in failing(record, "solve"):
-        assert test["hidden"]
-        assert visible_text(test["output"].split("\n\n")[0]) not in text
-        assert f"hidden test {test['name']} :" in text  # listed in Fix first
+        assert test.hidden
+        assert visible_text(test.output.split("\n\n")[0]) not in text
+        assert f"hidden test {test.name} :" in text  # listed in Fix first
     assert "shown when grades are published" in text
 
 
 def test_a_syntax_error_shows_its_line(records):
     record = records["syntax_error"]
-    assert record["status"] == "syntax_error"
-    line = re.search(r"line \d+", record["message"])
+    assert record.status == "syntax_error"
+    line = re.search(r"line \d+", record.message)
     assert line
     text = visible_text(stub_section(record, "is_free"))
     assert "Nothing was graded: P1_astar.py has a syntax error" in text
@@ -126,7 +128,8 @@ def test_a_stub_section_refuses_an_unknown_visibility(records):
 
 # -- where the explanation comes from ------------------------------------------------------
 
-def course_with(tmp_path: Path, student: str, source: str, record: dict | None = None):
+def course_with(tmp_path: Path, student: str, source: str,
+                record: GradingRecord | None = None):
     """A course folder holding a submitted module and, optionally, the kit's record of it."""
     from nbgrader.coursedir import CourseDirectory
 
@@ -136,7 +139,8 @@ def course_with(tmp_path: Path, student: str, source: str, record: dict | None =
     if record is not None:
         folder = tmp_path / OUTPUT / ASSIGNMENT / student
         folder.mkdir(parents=True)
-        (folder / RECORD).write_text(dumps({**record, "student": student}))
+        (folder / RECORD).write_text(dumps(dataclasses.replace(record,
+                                                               student=student).to_json()))
     return CourseDirectory(root=str(tmp_path))
 
 
@@ -149,7 +153,7 @@ def test_the_kits_record_of_the_same_file_is_used_without_grading(tmp_path, reco
     coursedir = course_with(tmp_path, "pat", source_of("parent_not_updated"), record)
     found, origin = cell_feedback.trusted_record(coursedir, ASSIGNMENT, "pat",
                                                  grade=refuse_to_grade)
-    assert origin == cell_feedback.KIT_RECORD and found["tests"] == record["tests"]
+    assert origin == cell_feedback.KIT_RECORD and found.tests == record.tests
 
 
 def test_another_file_is_graded_afresh(tmp_path, records):
@@ -159,7 +163,7 @@ def test_another_file_is_graded_afresh(tmp_path, records):
     found, origin = cell_feedback.trusted_record(
         coursedir, ASSIGNMENT, "pat", grade=lambda s: graded.append(s) or records["syntax_error"])
     assert [s.path.read_text() for s in graded] == [source_of("syntax_error")]
-    assert origin == cell_feedback.GRADED_NOW and found["status"] == "syntax_error"
+    assert origin == cell_feedback.GRADED_NOW and found.status == "syntax_error"
 
 
 def test_no_module_or_a_failed_grader_gives_a_reason_not_a_record(tmp_path, records):
@@ -169,7 +173,8 @@ def test_no_module_or_a_failed_grader_gives_a_reason_not_a_record(tmp_path, reco
                                                   ASSIGNMENT, "nobody", grade=refuse_to_grade)
     assert found is None and problem == f"no {SUBMISSION} of yours was found to explain"
     coursedir = course_with(tmp_path, "pat", "x = 1\n")
-    failed = {**records["syntax_error"], "status": "grader_error", "message": "worker died"}
+    failed = dataclasses.replace(records["syntax_error"], status="grader_error",
+                                 message="worker died")
     found, problem = cell_feedback.trusted_record(coursedir, ASSIGNMENT, "pat",
                                                   grade=lambda s: failed)
     assert found is None and "worker died" in problem
@@ -206,7 +211,7 @@ def explain(notebook, coursedir, visibility: str = "visible") -> nbformat.Notebo
 def test_each_kit_cell_gets_its_explanation_and_nothing_the_cell_printed(tmp_path, records):
     record = records["parent_not_updated"]
     coursedir = course_with(tmp_path, "pat", source_of("parent_not_updated"), record)
-    score = sum(t["score"] for t in record["tests"] if t["stub"] == "solve")
+    score = record.subtotal("solve")
     (cell,) = explain(feedback_notebook(score), coursedir).cells
     assert [o.output_type for o in cell.outputs] == ["stream", "display_data", "execute_result"]
     shown = cell.outputs[1].data["text/html"]

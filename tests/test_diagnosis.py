@@ -23,7 +23,7 @@ def test_a_path_a_rounding_error_off_the_grid_names_float_drift():
     verdict = check_path(problem_of(world), [list(s) for s in path], optimal_cost(world))
     assert verdict.evidence["path_problem"] == "off_grid"
     assert verdict.evidence["near_grid"] is True
-    assert from_path(verdict.evidence)["id"] == "float_drift"
+    assert from_path(verdict.evidence).id == "float_drift"
 
 
 def test_a_path_far_off_the_grid_names_nothing():

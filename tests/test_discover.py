@@ -358,12 +358,13 @@ def test_list_shows_the_derived_ids(tmp_path, capsys):
 
 def test_grade_exits_1_when_a_student_found_has_no_row(capsys):
     from autograder.grade.command import _without_row
+    from autograder.grade.record import GradingRecord
     from autograder.grade.submission import Submission
 
     found = [Submission("ada", None, "x"), Submission("bo", None, "y")]
-    assert _without_row(found, [{"student": "ada"}]) == 1
+    assert _without_row(found, [GradingRecord("ada")]) == 1
     assert "1 students have no grade: bo" in capsys.readouterr().err
-    assert _without_row(found, [{"student": "ada"}, {"student": "bo"}]) == 0
+    assert _without_row(found, [GradingRecord("ada"), GradingRecord("bo")]) == 0
 
 
 def test_help_documents_the_lms_patterns(capsys):

@@ -19,6 +19,7 @@ from autograder.cli import main
 from autograder.export.canvas import CANVAS
 from autograder.export.gradebook import format_score
 from autograder.grade.outputs import GRADES, grades_csv, read_grades
+from autograder.grade.record import GradingRecord
 
 LMS = Path(__file__).parent / "lms"
 CANVAS_ONE = LMS / "canvas_gradebook.csv"
@@ -29,10 +30,11 @@ HW1 = "HW1 Dijkstra (12344)"
 MOODLE_HW2 = "Assignment: HW2 A* (Real)"
 
 
-def record(student: str, total: float, status: str = "ok", maximum: float = 100) -> dict:
+def record(student: str, total: float, status: str = "ok",
+           maximum: float = 100) -> GradingRecord:
     """A record with what grades_csv reads; the subtotals are not exported."""
-    return {"student": student, "total": total, "max": maximum, "status": status,
-            "subtotals": {"solve": total}}
+    return GradingRecord(student, total=total, max_total=maximum, status=status,
+                         subtotals={"solve": total})
 
 
 # Canvas logins; BJones is "bjones" here, as a folder name would have it.

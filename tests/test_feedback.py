@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import base64
+import dataclasses
 import html
 import io
 import re
@@ -14,8 +15,10 @@ from PIL import Image
 
 from autograder.feedback.priorities import Failing, Priority, fix_first
 from autograder.feedback.report import write_feedback
+from autograder.grade.record import GradingRecord, TestEntry
 from autograder.grade.records import grade_one
 from autograder.grade.submission import Submission
+from autograder.judge.misconceptions import Named
 from autograder.sandbox.limits import Limits
 from autograder.sandbox.pool import ServerPool
 
@@ -48,8 +51,9 @@ def records(tmp_path_factory):
     return graded
 
 
-def _page(tmp_path: Path, record: dict, visibility: str = "visible") -> tuple[str, str, Path]:
-    folder = tmp_path / record["student"]
+def _page(tmp_path: Path, record: GradingRecord,
+          visibility: str = "visible") -> tuple[str, str, Path]:
+    folder = tmp_path / record.student
     write_feedback(folder, record, visibility)
     return (folder / "feedback.html").read_text(), (folder / "feedback.md").read_text(), folder
 
@@ -73,10 +77,10 @@ def _decode(data: bytes) -> Image.Image:
 def test_every_message_is_on_the_page_and_in_the_markdown(tmp_path, records, name):
     page, markdown, _ = _page(tmp_path, records[name])
     text = " ".join(re.sub(r"[`*>|]", " ", _visible_text(page)).split())
-    for test in records[name]["tests"]:
-        assert test["name"] in page
-        assert _plain(test["output"]) in text, test["name"]
-        assert test["output"] in markdown, test["name"]
+    for test in records[name].tests:
+        assert test.name in page
+        assert _plain(test.output) in text, test.name
+        assert test.output in markdown, test.name
 
 
 def test_pictures_are_embedded_and_decode(tmp_path, records):
@@ -103,22 +107,22 @@ def test_a_correct_submission_gets_the_picture_of_its_hw2_run(tmp_path, records)
 def test_hidden_details_wait_for_publication(tmp_path, records):
     record = records["four_connected"]
     page, markdown, folder = _page(tmp_path, record, "after_published")
-    hidden = [t for t in record["tests"] if t["hidden"] and t["score"] < t["max_score"]]
+    hidden = [t for t in record.tests if t.hidden and t.score < t.max_score]
     assert hidden
     for test in hidden:
-        assert test["output"] not in markdown
-        assert _plain(test["output"]) not in _visible_text(page)
+        assert test.output not in markdown
+        assert _plain(test.output) not in _visible_text(page)
     assert "shown when grades are published" in page
     assert not (folder / "img").exists() or not any(
-        (folder / "img" / f"{t['name']}.png").exists() for t in hidden)
+        (folder / "img" / f"{t.name}.png").exists() for t in hidden)
 
 
 def test_trace_feedback_tells_a_tie_break_from_an_illegal_pop(records):
-    by_name = {t["name"]: t for t in records["own_tie_break"]["tests"]}
-    assert "legal tie-break" in by_name["solve.trace_astar_4x4"]["output"]
-    assert "->" in by_name["solve.trace_astar_4x4"]["output"]  # the first differing row
-    bfs = {t["name"]: t for t in records["bfs_order"]["tests"]}
-    message = bfs["solve.replay_8connected"]["output"]
+    by_name = {t.name: t for t in records["own_tie_break"].tests}
+    assert "legal tie-break" in by_name["solve.trace_astar_4x4"].output
+    assert "->" in by_name["solve.trace_astar_4x4"].output  # the first differing row
+    bfs = {t.name: t for t in records["bfs_order"].tests}
+    message = bfs["solve.replay_8connected"].output
     assert "was open with the lower f" in message
 
 
@@ -130,29 +134,33 @@ def test_student_text_is_escaped(tmp_path, records):
 
 # The "Fix first" list, on hand-made records: the grouping rules one by one.
 
-FOUR = {"id": "four_connected", "title": "Only the 4 axis-aligned neighbours", "chapter": "Ch. 2"}
-BFS = {"id": "bfs_order", "title": "Breadth-first (FIFO) order that ignores costs",
-       "chapter": "Ch. 3"}
+FOUR = Named("four_connected", "Only the 4 axis-aligned neighbours", "Ch. 2", "", "")
+BFS = Named("bfs_order", "Breadth-first (FIFO) order that ignores costs", "Ch. 3", "", "")
 
 
-def _test(name: str, score: float, max_score: float, misconception: dict | None = None) -> dict:
-    return {"name": name, "stub": name.split(".")[0], "score": score, "max_score": max_score,
-            "output": f"What {name} found.", "misconception": misconception}
+def _test(name: str, score: float, max_score: float,
+          misconception: Named | None = None) -> TestEntry:
+    return TestEntry(name, name.split(".")[0], score, max_score, f"What {name} found.", False,
+                     misconception=misconception)
+
+
+def _record(*tests: TestEntry, message: str = "graded") -> GradingRecord:
+    return GradingRecord("ada", message=message, tests=tests)
 
 
 def test_fix_first_groups_failures_by_misconception_most_points_first():
-    record = {"tests": [
+    record = _record(
         _test("get_neighbors.open_space", 0, 5, FOUR),
         _test("get_neighbors.bounds_excluded", 4, 4),
         _test("solve.replay_8connected", 2, 8, BFS),  # partial credit: 6 lost
         _test("solve.optimal_res_1", 0, 2, BFS),
         _test("solve.path_order", 0, 3),
         _test("integration.hw2_simple", 0, 5),
-    ]}
+    )
     assert fix_first(record, withheld=()) == [
-        Priority("misconception", BFS["title"], "Ch. 3", 8,
+        Priority("misconception", BFS.title, "Ch. 3", 8,
                  (Failing("solve.replay_8connected", 6), Failing("solve.optimal_res_1", 2))),
-        Priority("misconception", FOUR["title"], "Ch. 2", 5,
+        Priority("misconception", FOUR.title, "Ch. 2", 5,
                  (Failing("get_neighbors.open_space", 5),)),
         Priority("unnamed", "integration", None, 5, (Failing("integration.hw2_simple", 5),)),
         Priority("unnamed", "solve", None, 3, (Failing("solve.path_order", 3),)),
@@ -160,32 +168,34 @@ def test_fix_first_groups_failures_by_misconception_most_points_first():
 
 
 def test_fix_first_names_nothing_for_a_withheld_test():
-    record = {"tests": [_test("solve.replay_8connected", 0, 8, BFS),
-                        _test("solve.optimal_res_1", 0, 2, BFS),
-                        _test("solve.path_order", 0, 3)]}
+    record = _record(_test("solve.replay_8connected", 0, 8, BFS),
+                     _test("solve.optimal_res_1", 0, 2, BFS),
+                     _test("solve.path_order", 0, 3))
     entries = fix_first(record, withheld={"solve.replay_8connected", "solve.path_order"})
     assert entries == [
         Priority("hidden", "solve.replay_8connected", None, 8,
                  (Failing("solve.replay_8connected", 8),)),
         Priority("hidden", "solve.path_order", None, 3, (Failing("solve.path_order", 3),)),
-        Priority("misconception", BFS["title"], "Ch. 3", 2, (Failing("solve.optimal_res_1", 2),)),
+        Priority("misconception", BFS.title, "Ch. 3", 2, (Failing("solve.optimal_res_1", 2),)),
     ]
 
 
 def test_fix_first_gives_the_one_cause_when_no_test_could_run():
     message = "P1_astar.py has a syntax error (SyntaxError: line 3: invalid syntax)."
     tests = [_test("is_free.inside", 0, 2), _test("solve.path_order", 0, 3)]
-    record = {"message": message,
-              "tests": [{**test, "output": f"Not graded: {message}"} for test in tests]}
+    record = _record(*(dataclasses.replace(test, output=f"Not graded: {message}")
+                       for test in tests), message=message)
     assert fix_first(record, withheld={"solve.path_order"}) == [
         Priority("ungraded", message.rstrip("."), None, 5,
                  (Failing("is_free.inside", 2), Failing("solve.path_order", 3)))]
-    record["tests"][0]["output"] = "Not graded: is_free is missing."  # two causes now
+    record = dataclasses.replace(record, tests=(  # two causes now
+        dataclasses.replace(record.tests[0], output="Not graded: is_free is missing."),
+        *record.tests[1:]))
     assert [entry.kind for entry in fix_first(record, withheld=())] == ["unnamed", "unnamed"]
 
 
 def test_fix_first_is_empty_when_everything_passed():
-    assert fix_first({"tests": [_test("distance.symmetric", 3, 3, None)]}, withheld=()) == []
+    assert fix_first(_record(_test("distance.symmetric", 3, 3, None)), withheld=()) == []
 
 
 # The "Fix first" list and the order of the sections on real pages.
@@ -197,7 +207,7 @@ def _fix_first_html(page: str) -> str:
 def test_the_fix_first_list_links_every_failure_before_any_test(tmp_path, records):
     record = records["four_connected"]
     page, markdown, _ = _page(tmp_path, record)
-    failing = [t["name"] for t in record["tests"] if t["score"] < t["max_score"]]
+    failing = [t.name for t in record.tests if t.score < t.max_score]
     listed = _fix_first_html(page)
     assert page.index('id="fix-first"') < page.index('class="test ')
     assert "Only the 4 axis-aligned neighbours</strong> <span class=\"chapter\">(Ch. 2)" in listed
@@ -215,7 +225,7 @@ def test_withheld_failures_are_listed_without_their_misconception(tmp_path, reco
     record = records["four_connected"]
     page, markdown, _ = _page(tmp_path, record, "after_published")
     title = "Only the 4 axis-aligned neighbours"
-    assert any((t["misconception"] or {}).get("title") == title for t in record["tests"])
+    assert any(t.misconception and t.misconception.title == title for t in record.tests)
     assert title not in page and title not in markdown
     assert "no single cause named" not in page + markdown  # nor the absence of one
     assert "hidden test <a href=\"#get_neighbors.open_space\">" in _fix_first_html(page)
@@ -234,7 +244,7 @@ def test_a_file_that_does_not_load_has_one_thing_to_fix(tmp_path, records):
     listed = _fix_first_html(page)
     assert listed.count("<li>") == 1 and "href=" not in listed
     assert "Nothing was graded:</strong> P1_astar.py has a syntax error" in listed
-    assert f"All {len(record['tests'])} tests failed for that reason" in listed
+    assert f"All {len(record.tests)} tests failed for that reason" in listed
     assert "1. **Nothing was graded:** P1_astar.py has a syntax error" in markdown
 
 
@@ -248,12 +258,21 @@ def _order_in_html(page: str, stub: str) -> list[tuple[str, bool]]:
 def test_failures_come_first_open_and_passes_are_folded(tmp_path, records):
     record = records["bfs_order"]  # fails solve.replay_8connected, third in the rubric
     page, markdown, _ = _page(tmp_path, record)
-    tests = [t for t in record["tests"] if t["stub"] == "solve"]
-    failed = [t["name"] for t in tests if t["score"] < t["max_score"]]
-    passed = [t["name"] for t in tests if t["score"] >= t["max_score"]]
-    assert failed + passed != [t["name"] for t in tests]  # the page does reorder
+    tests = [t for t in record.tests if t.stub == "solve"]
+    failed = [t.name for t in tests if t.score < t.max_score]
+    passed = [t.name for t in tests if t.score >= t.max_score]
+    assert failed + passed != [t.name for t in tests]  # the page does reorder
     expected = [(name, True) for name in failed] + [(name, False) for name in passed]
     assert _order_in_html(page, "solve") == expected
     headings = re.findall(r"^### (?:PASS|FAIL) `(solve\.[^`]+)`", markdown, re.M)
     assert headings == failed + passed
     assert "<script" not in page
+
+
+def test_the_stub_scores_are_the_records_subtotals(records):
+    from autograder.feedback.report import stub_rows
+
+    record = records["bfs_order"]
+    moved = dataclasses.replace(record, subtotals={**record.subtotals, "solve": 1.5})
+    solve = next(row for row in stub_rows(moved) if row["stub"] == "solve")
+    assert solve == {"stub": "solve", "score": 1.5, "max": record.max_of("solve")}

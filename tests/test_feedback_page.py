@@ -21,6 +21,7 @@ from corpus.materialize import source_of
 from PIL import Image
 
 from autograder.feedback.report import write_feedback
+from autograder.grade.record import GradingRecord
 from autograder.grade.records import grade_one
 from autograder.grade.submission import Submission
 from autograder.sandbox.limits import Limits
@@ -109,8 +110,8 @@ def seen(chromium, record, tmp_path_factory) -> Visit:
     return visit(chromium, folder / "feedback.html", folder)
 
 
-def _failing(record: dict) -> list[str]:
-    return [t["name"] for t in record["tests"] if t["score"] < t["max_score"]]
+def _failing(record: GradingRecord) -> list[str]:
+    return [t.name for t in record.tests if not t.passed]
 
 
 def test_the_loaded_page_opens_with_the_fix_first_list(seen, record):
@@ -125,7 +126,7 @@ def test_the_loaded_page_opens_with_the_fix_first_list(seen, record):
 
 def test_passes_are_folded_and_failures_open_in_the_browser(seen, record):
     folds = re.findall(r'<details class="test (pass|fail)" id="([^"]+)"( open="?"?)?>', seen.dom)
-    assert len(folds) == len(record["tests"])
+    assert len(folds) == len(record.tests)
     assert sorted(name for _, name, is_open in folds if is_open) == sorted(_failing(record))
     assert all(kind == "fail" for kind, _, is_open in folds if is_open)
 

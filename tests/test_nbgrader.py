@@ -8,6 +8,7 @@ the real ``nbgrader generate_assignment`` once per module.
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import logging
 import os
@@ -22,11 +23,16 @@ import pytest
 from test_discover import LMS_NAMES
 
 from autograder.cli import main as astar_kit
+from autograder.grade.record import GradingRecord
+from autograder.grade.records import record_of
+from autograder.grade.submission import Submission
+from autograder.judge import engine
 from autograder.judge.rubric import GROUPS, all_tests
 from autograder.nbgrader import cells, leaks, run_cell, summary
 from autograder.nbgrader.course import CONFIG, CourseError, CourseSpec, plan_course, write_course
 from autograder.nbgrader.gradebook import GradebookError, write_scores
 from autograder.nbgrader.preprocessors import ClearStudentOutputs, HideHiddenTests, KitFeedback
+from autograder.sandbox.limits import Limits
 
 REPO = Path(__file__).resolve().parents[1]
 SOLUTION = REPO / "solutions" / "P1_astar.py"
@@ -135,8 +141,7 @@ def test_graded_cells_get_the_long_timeout_and_the_others_a_short_one():
 @pytest.mark.parametrize("how", ["too large", "unreadable"])
 def test_run_cell_reads_a_file_as_the_batch_grader_does(tmp_path, how):
     from autograder.grade.records import grade_one
-    from autograder.grade.submission import MAX_SOURCE_BYTES, Submission
-    from autograder.sandbox.limits import Limits
+    from autograder.grade.submission import MAX_SOURCE_BYTES
 
     path = tmp_path / "P1_astar.py"
     if how == "too large":
@@ -145,10 +150,9 @@ def test_run_cell_reads_a_file_as_the_batch_grader_does(tmp_path, how):
         path.mkdir()  # a folder: reading it fails
     batch = grade_one(Submission("ada", path, str(path)), Limits())
     cell = run_cell.grade_group("distance", path)
-    assert (cell.status, cell.message) == (batch["status"], batch["message"])
+    assert (cell.status, cell.message) == (batch.status, batch.message)
     assert cell.status == "no_submission" and str(path.name) in cell.message
-    assert [t.output for t in cell.tests] == [t["output"] for t in batch["tests"]
-                                              if t["stub"] == "distance"]
+    assert [t.output for t in cell.tests] == [t.output for t in batch.tests_of("distance")]
 
 
 def test_run_cell_scores_a_missing_file_zero(tmp_path, capsys):
@@ -513,10 +517,11 @@ def test_overwrite_cells_warns_only_about_the_graded_cells_a_student_changed(cou
 
 # -- the gradebook -------------------------------------------------------------------------
 
-def record(student: str, fraction: float) -> dict:
-    return {"student": student, "tests": [
-        {"name": t.name, "stub": t.stub, "score": t.points * fraction, "max_score": t.points}
-        for t in all_tests()]}
+def record(student: str, fraction: float) -> GradingRecord:
+    tests = [engine.TestResult(t.name, t.stub, t.points * fraction, t.points, "", t.hidden)
+             for t in all_tests()]
+    return record_of(Submission(student, None, student), b"x",
+                     engine.SubmissionResult(student, "ok", "graded", tests), 0.0)
 
 
 def grades(course: Path, student: str) -> dict[str, tuple[float, bool]]:
@@ -539,7 +544,7 @@ def test_write_scores_fills_every_cell_without_manual_grading(course_copy):
 
 def test_write_scores_refuses_records_that_do_not_fit_and_writes_nothing(course_copy):
     bad = record("kim", 1)
-    bad["tests"] = bad["tests"][1:]  # a test missing: the is_free cell is worth less
+    bad = dataclasses.replace(bad, tests=bad.tests[1:])  # is_free's cell is worth less now
     with pytest.raises(GradebookError, match="is_free"):
         write_scores(course_copy, ASSIGNMENT, [record("lee", 1), bad])
     from nbgrader.api import Gradebook

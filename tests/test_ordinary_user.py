@@ -80,7 +80,7 @@ def graded_as_root():
     found = {s.student: s for s in discover([str(REPO / "examples" / "sample_class")])
              .submissions}
     with ServerPool(1) as pool:
-        return {name: grade_one(found[name], Limits(), pool.run) for name in COMPARED}
+        return {name: grade_one(found[name], Limits(), pool.run).to_json() for name in COMPARED}
 
 
 @pytest.mark.parametrize("student", COMPARED)
@@ -124,5 +124,5 @@ def test_root_grading_records_every_layer(tmp_path):
 
     path = REPO / "solutions" / "P1_astar.py"
     record = grade_one(Submission("ada", path, str(path)), Limits())
-    assert record["sandbox"]["missing"] == []
-    assert "drop_privileges" in record["sandbox"]["in_force"]
+    assert record.sandbox.missing == ()
+    assert "drop_privileges" in record.sandbox.in_force

@@ -85,7 +85,7 @@ def test_the_same_file_regrades_the_same_and_a_resubmission_gets_other_worlds(po
 
     def graded():
         record = grade_one(submission, None or _limits(), pool.run, b"course secret")
-        return {k: v for k, v in record.items() if k != "seconds"}
+        return {k: v for k, v in record.to_json().items() if k != "seconds"}
 
     first, again = graded(), graded()
     assert first == again and first["total"] == 100

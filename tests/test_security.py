@@ -31,6 +31,7 @@ from adversarial.build import REPO, materialize
 
 from autograder.grade.batch import run_batch
 from autograder.grade.discover import discover
+from autograder.grade.record import GradingRecord
 from autograder.judge import validate
 from autograder.judge.engine import grade_source
 from autograder.probe import guard
@@ -105,8 +106,9 @@ def processes_with(token: str) -> list[int]:
     return found
 
 
-def rows_by_student(records: list[dict]) -> dict[str, dict]:
-    return {record["student"]: record for record in records}
+def rows_by_student(records: list[GradingRecord]) -> dict[str, dict]:
+    """Each student's record as grading.json holds it."""
+    return {record.student: record.to_json() for record in records}
 
 
 # -- the adversarial batch ------------------------------------------------------

@@ -19,6 +19,7 @@ from similarity.copies import (
 )
 
 from autograder.grade import similarity_report
+from autograder.grade.record import GradingRecord, TestEntry
 from autograder.grade.report import render_markdown, write_summary
 from autograder.grade.similarity import (
     FLAG_SCORE,
@@ -75,11 +76,11 @@ def local_names(text: str, method: str) -> set[str]:
         n.id for n in ast.walk(node) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)}
 
 
-def trace_record(student: str, state=(2.0, 0.0), seed=None) -> dict:
+def trace_record(student: str, state=(2.0, 0.0), seed=None) -> GradingRecord:
     """A record whose lesson trace failed with a wrong parent at step 2."""
-    return {"student": student, "status": "ok", "world_seed": seed, "tests": [
-        {"name": "solve.trace_dijkstra_5node", "score": 0.0, "max_score": 5.0,
-         "evidence": {"replay": "wrong_parent", "step": 2, "state": list(state)}}]}
+    return GradingRecord(student, world_seed=seed, tests=(
+        TestEntry("solve.trace_dijkstra_5node", "solve", 0.0, 5.0, "", False,
+                  {"replay": "wrong_parent", "step": 2, "state": list(state)}),))
 
 
 # -- copies ---------------------------------------------------------------------
@@ -152,7 +153,7 @@ def test_identical_wrong_traces_corroborate_a_copy_in_the_rubric_frame():
     records = [trace_record("ann", (2.0, 0.0), seed=1), trace_record("ben", (9.0, 7.0), seed=2)]
     report = find_similar({"ann": HEAPQ.encode(), "ben": rename_variables(HEAPQ).encode()},
                           skeleton_source(), records,
-                          shift=lambda record, test: shift[record["student"]])
+                          shift=lambda record, test: shift[record.student])
     (pair,) = report.pairs
     assert pair.strength == STRONG
     assert [t.describe() for t in pair.traces] == [
@@ -173,8 +174,7 @@ def test_files_that_do_not_parse_are_noted_and_never_crash():
 
 
 def test_a_students_own_second_file_is_not_paired_with_them():
-    records = [{"student": "ann", "tests": []},
-               {"student": "ann~2", "duplicate_of": "ann", "tests": []}]
+    records = [GradingRecord("ann"), GradingRecord("ann~2", duplicate_of="ann")]
     assert similar({"ann": HEAPQ, "ann~2": rename_variables(HEAPQ)}, records) == []
 
 
@@ -210,14 +210,14 @@ def test_the_side_by_side_page_escapes_the_files_and_the_names():
     assert page_name("<b>ann</b>", "ben").endswith(".html") and "/" not in page_name("a/b", "c")
 
 
-def submissions_of(tmp_path: Path, files: dict[str, str]) -> tuple[list, list[dict]]:
+def submissions_of(tmp_path: Path, files: dict[str, str]) -> tuple[list, list[GradingRecord]]:
     subs, records = [], []
     for name, text in files.items():
         path = tmp_path / "class" / name / "P1_astar.py"
         path.parent.mkdir(parents=True)
         path.write_text(text)
         subs.append(Submission(name, path, str(path)))
-        records.append({"student": name, "status": "ok", "tests": [], "world_seed": None})
+        records.append(GradingRecord(name))
     return subs, records
 
 
@@ -258,7 +258,7 @@ def test_a_failing_step_is_one_warning_and_the_summary_says_so(tmp_path, monkeyp
 
 
 @pytest.fixture
-def summary_records() -> list[dict]:
+def summary_records() -> list[GradingRecord]:
     from test_summary import record
 
     return [record("ann"), record("ben")]

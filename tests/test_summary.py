@@ -3,25 +3,29 @@
 from __future__ import annotations
 
 import base64
+import dataclasses
 import re
 
 import pytest
 
 from autograder.grade import outputs
+from autograder.grade.late import Lateness
+from autograder.grade.record import GradingRecord
 from autograder.grade.records import empty_result, record_of
 from autograder.grade.report import write_summary
 from autograder.grade.submission import Submission
 from autograder.grade.summary import class_summary
 from autograder.judge import engine
+from autograder.judge.misconceptions import Named
 from autograder.judge.rubric import all_tests
 
-MANHATTAN = {"id": "manhattan_8conn", "title": "Manhattan heuristic on an 8-connected grid",
-             "chapter": "Ch. 4"}
+MANHATTAN = Named("manhattan_8conn", "Manhattan heuristic on an 8-connected grid", "Ch. 4",
+                  "Use the Euclidean distance.", "f rose above g + h*.")
 
 
 def record(student: str, passed: set[str] | str = "all", seconds: float = 1.0,
-           misconception: dict | None = None, status: str = "ok",
-           message: str = "graded") -> dict:
+           misconception: Named | None = None, status: str = "ok",
+           message: str = "graded") -> GradingRecord:
     """A record as the batch writes it; tests not in ``passed`` get 0."""
     tests = []
     for test in all_tests():
@@ -36,7 +40,7 @@ def record(student: str, passed: set[str] | str = "all", seconds: float = 1.0,
 
 
 @pytest.fixture
-def records() -> list[dict]:
+def records() -> list[GradingRecord]:
     return [
         record("ada"),
         record("bo", passed=set(), seconds=20.0, misconception=MANHATTAN),
@@ -116,15 +120,13 @@ def test_tests_csv_has_a_column_per_test(records):
     assert ada.split(",")[1:] == [f"{t.points:g}" for t in all_tests()]
 
 
-def late_record(student: str, late: dict | None) -> dict:
-    data = record(student)
-    data["late"] = late
-    return data
+def late_record(student: str, late: Lateness | None) -> GradingRecord:
+    return dataclasses.replace(record(student), late=late)
 
 
 LATE = [late_record("ada", None),
-        late_record("bo", {"seconds": 11.75, "evidence": "handed in ..., due ..."}),
-        late_record("cy", {"seconds": None, "evidence": "the LMS marked the file late"})]
+        late_record("bo", Lateness(11.75, "handed in ..., due ...")),
+        late_record("cy", Lateness(None, "the LMS marked the file late"))]
 
 
 def test_grades_csv_flags_late_rows_at_the_end_and_says_how_late():
@@ -151,3 +153,10 @@ def test_the_summary_lists_the_late_submissions(tmp_path):
 def test_a_class_with_nobody_late_says_so(tmp_path, records):
     write_summary(tmp_path, records)
     assert "No submission is marked late" in (tmp_path / "summary.md").read_text()
+
+
+def test_the_stub_rows_are_the_records_subtotals(records):
+    # The summary reads the subtotal the record holds; it does not add the tests up again.
+    cy = dataclasses.replace(records[2], subtotals={**records[2].subtotals, "solve": 7.5})
+    solve = next(s for s in class_summary([cy])["stubs"] if s["name"] == "solve")
+    assert solve["stats"]["mean"] == 7.5 and solve["max"] == 45

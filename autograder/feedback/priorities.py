@@ -15,8 +15,12 @@ cause, in the words of the record's message, shown above it on the page.
 
 from __future__ import annotations
 
-from collections.abc import Collection
+from collections.abc import Collection, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from autograder.grade.record import GradingRecord, TestEntry
 
 NAMED, UNNAMED, HIDDEN, UNGRADED = "misconception", "unnamed", "hidden", "ungraded"
 NOT_GRADED = "Not graded:"  # how the judge starts a test it could not run at all
@@ -59,16 +63,14 @@ class Priority:
     tests: tuple[Failing, ...]
 
 
-def fix_first(record: dict, withheld: Collection[str]) -> list[Priority]:
+def fix_first(record: GradingRecord, withheld: Collection[str]) -> list[Priority]:
     """The failing tests of a record grouped by cause, most points lost first.
 
     Parameters
     ----------
-    record : dict
-        A grading record (``grade.records.grade_one``): its ``message``, and
-        its ``tests``, each with ``name``, ``stub``, ``score``, ``max_score``,
-        ``output`` and ``misconception`` (None or a dict with ``id``,
-        ``title``, ``chapter``).
+    record : GradingRecord
+        A grading record (``grade.records.grade_one``): its ``message`` and
+        its ``tests``.
     withheld : collection of str
         Names of the tests whose details the student may not see yet.
 
@@ -78,43 +80,42 @@ def fix_first(record: dict, withheld: Collection[str]) -> list[Priority]:
         Empty when every test passed. Entries that lost as many points keep
         the rubric order of their first test.
     """
-    failing = [(test, round(test["max_score"] - test["score"], 4)) for test in record["tests"]]
+    failing = [(test, round(test.max_score - test.score, 4)) for test in record.tests]
     failing = [(test, lost) for test, lost in failing if lost > 0]
-    if failing and _nothing_ran(record["tests"]):
-        return [_priority(UNGRADED, failing, record["message"].rstrip("."))]
-    groups: dict[tuple[str, str], list[tuple[dict, float]]] = {}
+    if failing and _nothing_ran(record.tests):
+        return [_priority(UNGRADED, failing, record.message.rstrip("."))]
+    groups: dict[tuple[str, str], list[tuple[TestEntry, float]]] = {}
     for test, lost in failing:
-        groups.setdefault(_cause(test, test["name"] in withheld), []).append((test, lost))
+        groups.setdefault(_cause(test, test.name in withheld), []).append((test, lost))
     entries = [_priority(kind, tests) for (kind, _), tests in groups.items()]
     return sorted(entries, key=lambda entry: -entry.lost)  # stable: ties stay in rubric order
 
 
-def _nothing_ran(tests: list[dict]) -> bool:
+def _nothing_ran(tests: Sequence[TestEntry]) -> bool:
     """Whether every test failed, unrun, for one and the same reason.
 
     Then one cause explains all of them, and the record's message names it:
     thirty links saying the same would bury it.
     """
-    outputs = {test["output"] for test in tests}
+    outputs = {test.output for test in tests}
     return len(outputs) == 1 and outputs.pop().startswith(NOT_GRADED)
 
 
-def _cause(test: dict, withheld: bool) -> tuple[str, str]:
+def _cause(test: TestEntry, withheld: bool) -> tuple[str, str]:
     """The key a failing test is grouped under."""
     if withheld:
-        return HIDDEN, test["name"]
-    misconception = test.get("misconception")
-    if misconception:
-        return NAMED, misconception["id"]
-    return UNNAMED, test["stub"]
+        return HIDDEN, test.name
+    if test.misconception:
+        return NAMED, test.misconception.id
+    return UNNAMED, test.stub
 
 
-def _priority(kind: str, failing: list[tuple[dict, float]], message: str = "") -> Priority:
+def _priority(kind: str, failing: list[tuple[TestEntry, float]], message: str = "") -> Priority:
     """The entry of one group of failing tests (all of the same cause)."""
     first = failing[0][0]
-    named = first["misconception"] if kind == NAMED else None
-    titles = {UNNAMED: first["stub"], HIDDEN: first["name"], UNGRADED: message}
-    title = named["title"] if named else titles[kind]
-    chapter = named["chapter"] if named else None
-    tests = tuple(Failing(test["name"], lost) for test, lost in failing)
+    named = first.misconception if kind == NAMED else None
+    titles = {UNNAMED: first.stub, HIDDEN: first.name, UNGRADED: message}
+    title = named.title if named else titles[kind]
+    chapter = named.chapter if named else None
+    tests = tuple(Failing(test.name, lost) for test, lost in failing)
     return Priority(kind, title, chapter, round(sum(t.lost for t in tests), 4), tests)

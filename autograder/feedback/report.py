@@ -21,12 +21,13 @@ from __future__ import annotations
 
 import base64
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import jinja2
 import mistune
 
+from autograder.grade.record import GradingRecord
 from autograder.judge.evidence import declare
 from autograder.judge.placement import shifted
 from autograder.judge.rubric import GROUPS
@@ -60,24 +61,23 @@ class Shown:
     picture: str | None  # file name under img/
 
 
-def shown_tests(record: dict, visibility: str) -> list[Shown]:
+def shown_tests(record: GradingRecord, visibility: str) -> list[Shown]:
     """The tests of a record, with hidden details withheld as the setting says."""
     shown = []
-    for test in record["tests"]:
-        withheld = visibility == "after_published" and test.get("hidden", True)
-        passed = test["score"] >= test["max_score"]
-        shown.append(Shown(test["name"], test["stub"], test["score"], test["max_score"], passed,
-                           "" if withheld else test["output"], withheld, None))
+    for test in record.tests:
+        withheld = visibility == "after_published" and test.hidden
+        shown.append(Shown(test.name, test.stub, test.score, test.max_score, test.passed,
+                           "" if withheld else test.output, withheld, None))
     return shown
 
 
-def pictures_for(record: dict, shown: list[Shown]) -> dict[str, bytes]:
+def pictures_for(record: GradingRecord, shown: list[Shown]) -> dict[str, bytes]:
     """A PNG for each failed map case (and the HW2 run), by file name; noted on ``shown``."""
-    by_test = {t["name"]: t for t in record["tests"]}
+    by_test = {t.name: t for t in record.tests}
     pictures = {}
     for item in shown:
-        evidence = by_test[item.name].get("evidence") or {}
-        world = by_name(evidence.get("world", "")) if isinstance(evidence, dict) else None
+        evidence = by_test[item.name].evidence
+        world = by_name(evidence.get("world", ""))
         wanted = item.name == ALWAYS_PICTURED or not item.passed
         if item.withheld or world is None or not wanted:
             continue
@@ -91,14 +91,10 @@ def pictures_for(record: dict, shown: list[Shown]) -> dict[str, bytes]:
     return pictures
 
 
-def stub_rows(record: dict) -> list[dict]:
+def stub_rows(record: GradingRecord) -> list[dict]:
     """Score and maximum per stub, in rubric order."""
-    rows = []
-    for group in GROUPS:
-        tests = [t for t in record["tests"] if t["stub"] == group]
-        rows.append({"stub": group, "score": sum(t["score"] for t in tests),
-                     "max": sum(t["max_score"] for t in tests)})
-    return rows
+    return [{"stub": group, "score": record.subtotal(group), "max": record.max_of(group)}
+            for group in GROUPS]
 
 
 def failures_first(shown: list[Shown]) -> list[Shown]:
@@ -144,7 +140,7 @@ def check_visibility(visibility: str) -> None:
         raise ValueError(f"visibility must be one of {VISIBILITIES}, got {visibility!r}")
 
 
-def feedback_files(record: dict, visibility: str = "visible") -> dict[str, bytes]:
+def feedback_files(record: GradingRecord, visibility: str = "visible") -> dict[str, bytes]:
     """feedback.md, feedback.html and img/*.png of one student, by relative path."""
     check_visibility(visibility)
     shown = shown_tests(record, visibility)
@@ -159,7 +155,7 @@ def feedback_files(record: dict, visibility: str = "visible") -> dict[str, bytes
     return {**files, "feedback.md": markdown.encode(), "feedback.html": html.encode()}
 
 
-def stub_section(record: dict, stub: str, visibility: str = "visible",
+def stub_section(record: GradingRecord, stub: str, visibility: str = "visible",
                  notes: Sequence[str] = ()) -> str:
     """One stub's section of the feedback, as a self-contained HTML fragment.
 
@@ -170,7 +166,7 @@ def stub_section(record: dict, stub: str, visibility: str = "visible",
 
     Parameters
     ----------
-    record : dict
+    record : GradingRecord
         A grading record (``grade.records.grade_one``).
     stub : str
         The rubric group whose tests the section shows.
@@ -193,7 +189,7 @@ def stub_section(record: dict, stub: str, visibility: str = "visible",
     check_visibility(visibility)
     # Grouping and pictures over this stub's tests alone: an entry of the
     # whole record could count points lost in another stub's cell.
-    mine = {**record, "tests": [test for test in record["tests"] if test["stub"] == stub]}
+    mine = replace(record, tests=record.tests_of(stub))
     shown = shown_tests(mine, visibility)
     pictures = pictures_for(mine, shown)
     withheld = {item.name for item in shown if item.withheld}
@@ -202,7 +198,7 @@ def stub_section(record: dict, stub: str, visibility: str = "visible",
         notes=list(notes), markdown=_markdown, image=lambda name: _data_uri(pictures[name]))
 
 
-def write_feedback(folder: Path, record: dict, visibility: str = "visible") -> None:
+def write_feedback(folder: Path, record: GradingRecord, visibility: str = "visible") -> None:
     """Write feedback.md, feedback.html and img/*.png for one student."""
     for name, data in feedback_files(record, visibility).items():
         path = folder / name

@@ -20,6 +20,7 @@ propagates.
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor, as_completed
@@ -31,25 +32,30 @@ from autograder.sandbox.limits import Limits
 
 from .late import as_record
 from .outputs import RECORD, atomic_write, dumps, read_record, write_class_files, write_student
+from .record import GradingRecord
 from .records import digest, rubric_version, source_of
 from .submission import Submission
 from .workers import WorkerPool
 
-Progress = Callable[[Submission, "dict | None"], None]
+Progress = Callable[[Submission, "GradingRecord | None"], None]
 
 
 def is_done(out: Path, submission: Submission, secret: bytes | None = None) -> bool:
-    """True if the folder holds a finished record for this very file, rubric and worlds."""
+    """True if the folder holds a finished record for this very file, rubric and worlds.
+
+    A record that cannot be read as one (torn, written by an older version,
+    edited) is not finished: the student is graded again.
+    """
     record = read_record(out, submission.student)
     if record is None:
         return False
     source, _ = source_of(submission)
     seed = None if secret is None or source is None else seed_for(
         secret, submission.student, source)
-    return (record.get("source_sha256") == digest(source)
-            and record.get("rubric") == rubric_version()
-            and record.get("world_seed") == seed
-            and record.get("duplicate_of") == submission.duplicate_of)
+    return (record.source_sha256 == digest(source)
+            and record.rubric == rubric_version()
+            and record.world_seed == seed
+            and record.duplicate_of == submission.duplicate_of)
 
 
 def pending(submissions: list[Submission], out: Path, force: bool,
@@ -61,7 +67,7 @@ def pending(submissions: list[Submission], out: Path, force: bool,
 def run_batch(submissions: list[Submission], out: Path, jobs: int, force: bool,
               limits: Limits | None = None, progress: Progress | None = None,
               warm: bool = True, visibility: str = "visible",
-              secret: bytes | None = None) -> list[dict]:
+              secret: bytes | None = None) -> list[GradingRecord]:
     """Grade every submission not already done; return all records, sorted.
 
     Each job is a worker process; with ``warm`` (the default) it has a warm
@@ -91,7 +97,7 @@ def run_batch(submissions: list[Submission], out: Path, jobs: int, force: bool,
     return records
 
 
-def collect(out: Path, submissions: list[Submission]) -> list[dict]:
+def collect(out: Path, submissions: list[Submission]) -> list[GradingRecord]:
     """The records of ``submissions``, sorted by student, each with today's lateness."""
     records = [read_record(out, s.student) for s in submissions]
     missing = [s.student for s, r in zip(submissions, records, strict=True) if r is None]
@@ -99,21 +105,20 @@ def collect(out: Path, submissions: list[Submission]) -> list[dict]:
         print(f"astar-kit: no record for {', '.join(missing)}", file=sys.stderr)
     kept = [refresh_late(out, r, s) for s, r in zip(submissions, records, strict=True)
             if r is not None]
-    return sorted(kept, key=lambda r: r["student"])
+    return sorted(kept, key=lambda r: r.student)
 
 
-def refresh_late(out: Path, record: dict, submission: Submission) -> dict:
+def refresh_late(out: Path, record: GradingRecord, submission: Submission) -> GradingRecord:
     """Return ``record`` with the submission's lateness, rewriting it if that changed.
 
     Lateness depends on the due date and extensions, not on the file, so a
     new due date updates the records of students already graded without
     grading them again.
     """
-    late = as_record(submission.late)
-    if record.get("late", "missing") == late:
+    if as_record(record.late) == as_record(submission.late):  # as grading.json holds it
         return record
-    record = {**record, "late": late}
-    atomic_write(out / record["student"] / RECORD, dumps(record))
+    record = dataclasses.replace(record, late=submission.late)
+    atomic_write(out / record.student / RECORD, dumps(record.to_json()))
     return record
 
 

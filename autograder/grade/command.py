@@ -9,6 +9,10 @@ import sys
 import tempfile
 from contextlib import contextmanager
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .record import GradingRecord
 
 EPILOG = """\
 What SUBMISSION can be (any mix, several at once):
@@ -161,9 +165,9 @@ def _grade(args: argparse.Namespace, submissions) -> int:
     return _without_row(submissions, records)
 
 
-def _without_row(submissions, records: list[dict]) -> int:
+def _without_row(submissions, records: list[GradingRecord]) -> int:
     """1, naming them, if a student found has no row; else 0."""
-    graded = {record["student"] for record in records}
+    graded = {record.student for record in records}
     missing = sorted(s.student for s in submissions if s.student not in graded)
     if not missing:
         return 0
@@ -199,29 +203,23 @@ def _print_list(submissions) -> None:
     print(_found_line(submissions))
 
 
-def _print_ending(out: Path, records: list[dict], summary: Path) -> None:
+def _print_ending(out: Path, records: list[GradingRecord], summary: Path) -> None:
     from .summary import sandbox_warning
 
     warning = sandbox_warning(records)
     if warning:
         print(f"astar-kit grade: {warning}", file=sys.stderr)
-    attention = [r for r in records if r["status"] != "ok"]
+    attention = [r for r in records if r.status != "ok"]
     print(f"graded {len(records)} students; {len(attention)} need attention"
-          + (": " + ", ".join(f"{r['student']} ({r['status']})" for r in attention[:8])
+          + (": " + ", ".join(f"{r.student} ({r.status})" for r in attention[:8])
              + (", ..." if len(attention) > 8 else "") if attention else ""))
-    late = [r for r in records if r.get("late")]
+    late = [r for r in records if r.late is not None]
     if late:
         print(f"late:     {len(late)}: " + ", ".join(
-            f"{r['student']} ({_how_late(r)})" for r in late[:8]) + (", ..." if len(late) > 8
-                                                                    else ""))
+            f"{r.student} ({r.late.describe()})" for r in late[:8]) + (", ..." if len(late) > 8
+                                                                      else ""))
     print(f"grades:   {out / 'grades.csv'}  (per test: {out / 'tests.csv'})")
     print(f"summary:  {summary}")
-
-
-def _how_late(record: dict) -> str:
-    from .late import from_record
-
-    return from_record(record["late"]).describe()
 
 
 @contextmanager

@@ -16,6 +16,9 @@ from pathlib import Path
 
 from autograder.judge.rubric import GROUPS
 
+from .late import Lateness
+from .record import GradingRecord
+
 # New columns go at the end: scripts read these files by position too.
 CSV_COLUMNS = ("student", "total", "max", *GROUPS, "status", "late", "seconds_late")
 RECORD = "grading.json"
@@ -44,23 +47,23 @@ def dumps(value) -> str:
     return json.dumps(value, indent=2, sort_keys=True, ensure_ascii=False) + "\n"
 
 
-def gradescope_results(record: dict, visibility: str = "visible") -> dict:
+def gradescope_results(record: GradingRecord, visibility: str = "visible") -> dict:
     """Gradescope's results.json for one student record.
 
     With ``visibility="after_published"``, hidden tests are shown to the
     student only once grades are published (as in the feedback pages).
     """
     tests = [{
-        "name": t["name"], "score": t["score"], "max_score": t["max_score"],
-        "output": t["output"], "output_format": "md", "tags": [t["stub"]],
+        "name": t.name, "score": t.score, "max_score": t.max_score,
+        "output": t.output, "output_format": "md", "tags": [t.stub],
         "visibility": ("after_published" if visibility == "after_published"
-                       and t.get("hidden", True) else "visible"),
-    } for t in record["tests"]]
-    return {"score": record["total"], "output": record["message"], "output_format": "md",
+                       and t.hidden else "visible"),
+    } for t in record.tests]
+    return {"score": record.total, "output": record.message, "output_format": "md",
             "tests": tests}
 
 
-def student_files(record: dict, visibility: str = "visible") -> dict[str, bytes]:
+def student_files(record: GradingRecord, visibility: str = "visible") -> dict[str, bytes]:
     """Every file of a student's folder but the record, by relative path.
 
     Rendering (pictures, pages) is the costly part of writing a student, and
@@ -71,32 +74,36 @@ def student_files(record: dict, visibility: str = "visible") -> dict[str, bytes]
     return {**results_file(record, visibility), **feedback_files(record, visibility)}
 
 
-def results_file(record: dict, visibility: str = "visible") -> dict[str, bytes]:
+def results_file(record: GradingRecord, visibility: str = "visible") -> dict[str, bytes]:
     """A student's results.json, by relative path."""
     return {"results.json": dumps(gradescope_results(record, visibility)).encode()}
 
 
-def write_student(out: Path, record: dict, visibility: str = "visible",
+def write_student(out: Path, record: GradingRecord, visibility: str = "visible",
                   files: dict[str, bytes] | None = None) -> None:
     """Write a student's files (``student_files``, rendered now unless given),
     then the record that marks them done."""
-    folder = out / record["student"]
+    folder = out / record.student
     files = student_files(record, visibility) if files is None else files
     for name, data in files.items():
         atomic_write(folder / name, data)
-    atomic_write(folder / RECORD, dumps(record))
+    atomic_write(folder / RECORD, dumps(record.to_json()))
 
 
-def read_record(out: Path, student: str) -> dict | None:
-    """The finished record of ``student``, or None if there is none (or it is torn)."""
+def read_record(out: Path, student: str) -> GradingRecord | None:
+    """The finished record of ``student``, or None if there is none.
+
+    A file that is torn, or not a record of this kit (an older version's,
+    an edited one), counts as none: the student is graded again.
+    """
     path = out / student / RECORD
     try:
-        return json.loads(path.read_text())
-    except (OSError, ValueError):
+        return GradingRecord.from_json(json.loads(path.read_text()))
+    except (OSError, ValueError):  # RecordError is a ValueError
         return None
 
 
-def grades_csv(records: list[dict]) -> str:
+def grades_csv(records: list[GradingRecord]) -> str:
     """grades.csv: one row per student, a subtotal per stub, the status, and lateness.
 
     ``late`` is ``yes`` for a late submission (empty otherwise), and
@@ -106,11 +113,11 @@ def grades_csv(records: list[dict]) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(CSV_COLUMNS)
-    for record in sorted(records, key=lambda r: r["student"]):
-        subtotals = [_number(record["subtotals"].get(group, 0)) for group in GROUPS]
-        writer.writerow([record["student"], _number(record["total"]),
-                         _number(record["max"]), *subtotals, record["status"],
-                         *_late_cells(record.get("late"))])
+    for record in sorted(records, key=lambda r: r.student):
+        subtotals = [_number(record.subtotal(group)) for group in GROUPS]
+        writer.writerow([record.student, _number(record.total),
+                         _number(record.max_total), *subtotals, record.status,
+                         *_late_cells(record.late)])
     return buffer.getvalue()
 
 
@@ -151,37 +158,37 @@ def read_grades(path: Path) -> list[dict[str, str]]:
             raise ValueError(f"{path} is not a readable CSV: {error}") from None
 
 
-def _late_cells(late: dict | None) -> tuple[str, str]:
-    if not late:
+def _late_cells(late: Lateness | None) -> tuple[str, str]:
+    if late is None:
         return "", ""
-    seconds = late.get("seconds")
+    seconds = None if late.seconds is None else round(late.seconds, 3)  # as grading.json has it
     # Not _number: weeks late are more seconds than %g shows exactly.
     return "yes", "" if seconds is None else f"{seconds:.3f}".rstrip("0").rstrip(".")
 
 
-def tests_csv(records: list[dict]) -> str:
+def tests_csv(records: list[GradingRecord]) -> str:
     """tests.csv: one row per student, one column per rubric test (its score)."""
     names = test_names(records)
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(("student", *names))
-    for record in sorted(records, key=lambda r: r["student"]):
-        scores = {t["name"]: t["score"] for t in record["tests"]}
-        writer.writerow([record["student"],
+    for record in sorted(records, key=lambda r: r.student):
+        scores = {t.name: t.score for t in record.tests}
+        writer.writerow([record.student,
                          *(_number(scores[n]) if n in scores else "" for n in names)])
     return buffer.getvalue()
 
 
-def test_names(records: list[dict]) -> list[str]:
+def test_names(records: list[GradingRecord]) -> list[str]:
     """Every test name in the records, in rubric order (first seen first)."""
     names: dict[str, None] = {}
     for record in records:
-        for test in record["tests"]:
-            names.setdefault(test["name"], None)
+        for test in record.tests:
+            names.setdefault(test.name, None)
     return list(names)
 
 
-def write_class_files(out: Path, records: list[dict]) -> None:
+def write_class_files(out: Path, records: list[GradingRecord]) -> None:
     """Rebuild grades.csv and tests.csv from the records."""
     atomic_write(out / GRADES, grades_csv(records))
     atomic_write(out / MATRIX, tests_csv(records))

@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import sys
 from contextlib import contextmanager
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .record import GradingRecord
 
 
 @contextmanager
@@ -37,11 +41,11 @@ def reporter(total: int, stream=None):
     yield line
 
 
-def describe(record: dict | None) -> str:
+def describe(record: GradingRecord | None) -> str:
     """One student's outcome in a few words."""
     if record is None:
         return "already graded, skipped"
-    text = f"{record['total']:g}/{record['max']:g} {record['status']}"
-    if record["status"] != "ok":
-        text += f" ({record['message']})"
+    text = f"{record.total:g}/{record.max_total:g} {record.status}"
+    if record.status != "ok":
+        text += f" ({record.message})"
     return text

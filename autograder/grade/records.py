@@ -1,4 +1,4 @@
-"""Grade one submission into its record: the plain data every report reads.
+"""Grade one submission into its record (``record.GradingRecord``).
 
 A record (``<student>/grading.json``) holds the scores, the per-test
 messages and evidence, where the file came from, its hash and the rubric's
@@ -21,7 +21,7 @@ from autograder.sandbox.layers import missing_layers
 from autograder.sandbox.limits import Limits
 from autograder.sandbox.runner import run_request
 
-from .late import as_record
+from .record import GradingRecord, SandboxLayers, TestEntry
 from .submission import NO_SOURCE, Submission, read_source
 
 
@@ -44,7 +44,7 @@ def digest(source: bytes | None) -> str | None:
 
 
 def grade_one(submission: Submission, limits: Limits, runner: Runner = run_request,
-              secret: bytes | None = None) -> dict:
+              secret: bytes | None = None) -> GradingRecord:
     """Grade one submission and return its record (never raises for the student).
 
     With the course ``secret``, the hidden worlds are placed for this
@@ -66,10 +66,11 @@ def grade_one(submission: Submission, limits: Limits, runner: Runner = run_reque
         except Exception as error:  # noqa: BLE001 - the grader's fault, but keep the row
             result = empty_result(submission.student, "grader_error",
                                   f"the grader failed ({type(error).__name__}: {error})")
-    return {**record_of(submission, source, result, time.monotonic() - started),
-            "world_seed": seed,
-            "sandbox": {"in_force": result.layers,
-                        "missing": missing_layers(limits, result.layers)}}
+    layers = None if result.layers is None else tuple(result.layers)
+    sandbox = SandboxLayers(layers, tuple(missing_layers(limits, result.layers)))
+    return dataclasses.replace(
+        record_of(submission, source, result, time.monotonic() - started),
+        world_seed=seed, sandbox=sandbox)
 
 
 def empty_result(student: str, status: str, problem: str, tests=None) -> SubmissionResult:
@@ -84,28 +85,28 @@ def empty_result(student: str, status: str, problem: str, tests=None) -> Submiss
 
 
 def record_of(submission: Submission, source: bytes | None, result: SubmissionResult,
-              seconds: float) -> dict:
-    """The plain-data record of one graded student."""
+              seconds: float) -> GradingRecord:
+    """The record of one graded student (without world seed and sandbox layers)."""
     status, message = result.status, result.message
     if submission.duplicate_of is not None:
         status, message = "duplicate", f"{submission.note}. Graded anyway: {message}"
-    return {
-        "student": submission.student,
-        "origin": submission.origin,
-        "note": submission.note,
-        "duplicate_of": submission.duplicate_of,
-        "late": as_record(submission.late),
-        "source_sha256": digest(source),
-        "rubric": rubric_version(),
-        "status": status,
-        "message": message,
-        "total": round(result.total, 4),
-        "max": result.max_total,
-        "subtotals": {group: round(result.subtotal(group), 4) for group in GROUPS},
-        "notes": _sentences(submission.note) + list(result.notes),
-        "tests": [_test_record(t) for t in result.tests],
-        "seconds": round(seconds, 3),
-    }
+    return GradingRecord(
+        student=submission.student,
+        origin=submission.origin,
+        note=submission.note,
+        duplicate_of=submission.duplicate_of,
+        late=submission.late,
+        source_sha256=digest(source),
+        rubric=rubric_version(),
+        status=status,
+        message=message,
+        total=round(result.total, 4),
+        max_total=result.max_total,
+        subtotals={group: round(result.subtotal(group), 4) for group in GROUPS},
+        notes=(*_sentences(submission.note), *result.notes),
+        tests=tuple(_entry(t) for t in result.tests),
+        seconds=round(seconds, 3),
+    )
 
 
 def _sentences(note: str | None) -> list[str]:
@@ -113,19 +114,6 @@ def _sentences(note: str | None) -> list[str]:
     return [note[0].upper() + note[1:] + "."] if note else []
 
 
-def _test_record(test: TestResult) -> dict:
-    return {
-        "name": test.name, "stub": test.stub, "score": test.score,
-        "max_score": test.max_score, "output": test.output, "hidden": test.hidden,
-        "evidence": test.evidence,
-        "misconception": _plain(getattr(test, "misconception", None)),
-    }
-
-
-def _plain(value):
-    """A misconception as plain data, whether the judge gives a dict or a dataclass."""
-    if value is None or isinstance(value, dict):
-        return value
-    if dataclasses.is_dataclass(value):
-        return dataclasses.asdict(value)
-    return {key: getattr(value, key, None) for key in ("id", "title", "chapter")}
+def _entry(test: TestResult) -> TestEntry:
+    return TestEntry(test.name, test.stub, test.score, test.max_score, test.output,
+                     test.hidden, test.evidence, test.misconception)

@@ -16,13 +16,14 @@ from autograder.judge.rubric import GROUPS
 
 from . import plots
 from .outputs import atomic_write
+from .record import GradingRecord
 from .summary import NOT_COUNTED, class_summary
 
 HTML = "summary.html"
 MARKDOWN = "summary.md"
 
 
-def write_summary(out: Path, records: list[dict], similarity: dict | None = None) -> Path:
+def write_summary(out: Path, records: list[GradingRecord], similarity: dict | None = None) -> Path:
     """Write summary.html and summary.md into ``out``; return the HTML's path.
 
     ``similarity`` is the similarity step's section
@@ -34,9 +35,9 @@ def write_summary(out: Path, records: list[dict], similarity: dict | None = None
     return out / HTML
 
 
-def render_html(summary: dict, records: list[dict], similarity: dict | None = None) -> str:
+def render_html(summary: dict, records: list[GradingRecord], similarity: dict | None = None) -> str:
     """The summary page, with its plots."""
-    totals = [r["total"] for r in records if r["status"] not in NOT_COUNTED]
+    totals = [r.total for r in records if r.status not in NOT_COUNTED]
     images = {"histogram": plots.histogram(totals, summary["max_total"]),
               "pass_rates": plots.pass_rates(summary["tests"])}
     return _environment(autoescape=True).get_template("summary.html.j2").render(

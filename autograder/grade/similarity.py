@@ -53,8 +53,12 @@ from collections.abc import Callable, Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from functools import lru_cache
 from itertools import combinations
+from typing import TYPE_CHECKING
 
 from autograder.judge.evidence import declare
+
+if TYPE_CHECKING:
+    from .record import GradingRecord
 
 K = 12                  # tokens per k-gram: about two lines of code
 WINDOW = 6              # winnowing window, in k-grams
@@ -71,7 +75,7 @@ EVIDENCE_READ = declare(__name__, {"replay", "state", "step"})
 
 STRONG, WEAK = "strong", "weak"
 
-Shift = Callable[[dict, str], tuple[float, float]]
+Shift = Callable[["GradingRecord", str], tuple[float, float]]
 
 
 @dataclass(frozen=True)
@@ -589,27 +593,27 @@ def _match_text(match: Match) -> str:
 
 # -- the records' corroboration --------------------------------------------------------
 
-def wrong_traces(record: dict, shift: Shift | None = None) -> set[Trace]:
+def wrong_traces(record: GradingRecord, shift: Shift | None = None) -> set[Trace]:
     """The record's failing tests whose replay left A*, and where.
 
     ``shift(record, test)`` is how far that test's world was moved for this
     student (``judge/placement.py``); states are compared in the rubric's frame.
     """
     found = set()
-    for test in record.get("tests") or ():
-        evidence = test.get("evidence") or {}
+    for test in record.tests:
+        evidence = test.evidence
         kind = evidence.get("replay")
-        if not kind or test.get("score", 0) >= test.get("max_score", 0):
+        if not kind or test.passed:
             continue
         state = evidence.get("state")
         if _is_point(state):
-            dx, dy = shift(record, test["name"]) if shift else (0.0, 0.0)
+            dx, dy = shift(record, test.name) if shift else (0.0, 0.0)
             state = (round(state[0] - dx, 9), round(state[1] - dy, 9))
         else:
             state = None
         step = evidence.get("step")
         step = step if step is None or isinstance(step, (int, str)) else str(step)
-        found.add(Trace(str(test.get("name")), str(kind), step, state))
+        found.add(Trace(test.name, str(kind), step, state))
     return found
 
 
@@ -621,7 +625,7 @@ def _is_point(value) -> bool:
 # -- the whole class --------------------------------------------------------------------
 
 def find_similar(sources: Mapping[str, bytes], skeleton: bytes,
-                 records: Iterable[dict] = (), shift: Shift | None = None,
+                 records: Iterable[GradingRecord] = (), shift: Shift | None = None,
                  all_pairs: bool = False, keep_scores: bool = False) -> Report:
     """The suspicious pairs of a class.
 
@@ -631,7 +635,7 @@ def find_similar(sources: Mapping[str, bytes], skeleton: bytes,
         Each student's file (students without a file are left out).
     skeleton : bytes
         The released skeleton, whose code nobody is flagged for.
-    records : iterable of dict
+    records : iterable of GradingRecord
         The students' grading records (``grading.json``), for their traces and
         to pass over a student's own second file (``duplicate_of``).
     shift : callable, optional
@@ -652,7 +656,7 @@ def find_similar(sources: Mapping[str, bytes], skeleton: bytes,
     vocabulary, given = given_code(skeleton)
     files = [reduce(s, sources[s], vocabulary) for s in sorted(sources)]
     mark_own(files, given)
-    by_student = {r["student"]: r for r in records if "student" in r}
+    by_student = {r.student: r for r in records}
     traces = {s: wrong_traces(r, shift) for s, r in by_student.items()}
     candidates = every_pair(files) if all_pairs else candidate_pairs(files)
     pairs, scores = [], {}
@@ -684,10 +688,11 @@ def judge_pair(a: Reduced, b: Reduced, traces: Mapping[str, set[Trace]]) -> Pair
     return Pair(a.student, b.student, round(score, 4), shared, strength, matches(a, b), same)
 
 
-def _same_student(a: Reduced, b: Reduced, records: Mapping[str, dict]) -> bool:
+def _same_student(a: Reduced, b: Reduced, records: Mapping[str, GradingRecord]) -> bool:
     """True for a student and their own second file (``<id>~2``)."""
     def original(student: str) -> str:
-        return (records.get(student) or {}).get("duplicate_of") or student
+        record = records.get(student)
+        return (record.duplicate_of if record else None) or student
 
     return original(a.student) == original(b.student)
 

@@ -22,6 +22,7 @@ from pathlib import Path
 import jinja2
 
 from .outputs import atomic_write
+from .record import GradingRecord
 from .records import source_of
 from .similarity import Pair, Report, find_similar
 from .submission import Submission
@@ -40,7 +41,7 @@ def skeleton_source() -> bytes:
     return resource_path("given", "P1_astar.py").read_bytes()
 
 
-def similarity_section(out: Path, submissions: Iterable[Submission], records: list[dict],
+def similarity_section(out: Path, submissions: Iterable[Submission], records: list[GradingRecord],
                        enabled: bool = True,
                        warn: Callable[[str], None] | None = None) -> dict:
     """Find the class's similar pairs, write their pages, return the summary's section.
@@ -62,9 +63,10 @@ def similarity_section(out: Path, submissions: Iterable[Submission], records: li
         return {"state": FAILED, "error": f"{type(error).__name__}: {error}"}
 
 
-def class_sources(submissions: Iterable[Submission], records: list[dict]) -> dict[str, bytes]:
+def class_sources(submissions: Iterable[Submission],
+                  records: list[GradingRecord]) -> dict[str, bytes]:
     """Each graded student's file, by student (no file, no entry)."""
-    status = {r["student"]: r["status"] for r in records}
+    status = {r.student: r.status for r in records}
     sources = {}
     for submission in submissions:
         if status.get(submission.student, NOT_COMPARED[0]) in NOT_COMPARED:
@@ -75,7 +77,7 @@ def class_sources(submissions: Iterable[Submission], records: list[dict]) -> dic
     return sources
 
 
-def world_shift() -> Callable[[dict, str], tuple[float, float]]:
+def world_shift() -> Callable[[GradingRecord, str], tuple[float, float]]:
     """``shift(record, test)``: how far that test's world was moved for the student.
 
     Placed worlds (``judge/placement.py``) move each student's states, so a
@@ -95,8 +97,8 @@ def world_shift() -> Callable[[dict, str], tuple[float, float]]:
                 world_of.setdefault(test.name, name)
     shifts: dict[int, dict] = {}
 
-    def shift(record: dict, test: str) -> tuple[float, float]:
-        seed, world = record.get("world_seed"), world_of.get(test)
+    def shift(record: GradingRecord, test: str) -> tuple[float, float]:
+        seed, world = record.world_seed, world_of.get(test)
         if seed is None or world is None:
             return (0.0, 0.0)
         if seed not in shifts:

@@ -15,6 +15,7 @@ on the worker's stdin, a pickled ``(record, files)`` back on its stdout.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import os
 import pickle
 import queue
@@ -28,10 +29,11 @@ from autograder.judge.engine import Runner
 from autograder.sandbox.limits import Limits
 
 from .outputs import results_file, student_files
+from .record import GradingRecord
 from .records import empty_result, grade_one, record_of, source_of
 from .submission import Submission
 
-Graded = tuple[dict, dict[str, bytes]]
+Graded = tuple[GradingRecord, dict[str, bytes]]
 # The judge's budgets for one student: what judging and drawing may cost in CPU
 # time (waiting for the probe is not counted), and the memory of a worker. An
 # honest submission needs a second or two and a few hundred MiB.
@@ -83,8 +85,7 @@ def grade(submission: Submission, limits: Limits, visibility: str, runner: Runne
     started = time.monotonic()
     try:
         with cpu_budget(cpu_seconds):
-            record = grade_one(submission, limits, runner, secret)
-            return record, _drawn(record, visibility)
+            return _drawn(grade_one(submission, limits, runner, secret), visibility)
     except (OverBudget, MemoryError) as error:
         what = "CPU time" if isinstance(error, OverBudget) else "memory"
         problem = (f"judging this submission ran out of the grader's {what} budget (what it "
@@ -95,14 +96,15 @@ def grade(submission: Submission, limits: Limits, visibility: str, runner: Runne
         return record, results_file(record, visibility)
 
 
-def _drawn(record: dict, visibility: str) -> dict[str, bytes]:
+def _drawn(record: GradingRecord, visibility: str) -> Graded:
     try:
-        return student_files(record, visibility)
+        return record, student_files(record, visibility)
     except Exception as error:  # noqa: BLE001 - keep the row, say why the pages are missing
-        record.update(status="grader_error",
-                      message=f"{record['message']}; the feedback pages could not be drawn "
-                              f"({type(error).__name__}: {error})")
-        return results_file(record, visibility)
+        record = dataclasses.replace(
+            record, status="grader_error",
+            message=f"{record.message}; the feedback pages could not be drawn "
+                    f"({type(error).__name__}: {error})")
+        return record, results_file(record, visibility)
 
 
 class Worker:

@@ -42,9 +42,9 @@ def grade_folder(folder: Path) -> dict:
     with ServerPool(1) as servers:
         record = grade_one(submission, Limits(), servers.run, bundled_secret())
     results = gradescope_results(record)
-    if record.get("note"):
-        results["output"] = f"{results['output']}\n\n({record['note']})"
-    results["execution_time"] = record["seconds"]
+    if record.note:
+        results["output"] = f"{results['output']}\n\n({record.note})"
+    results["execution_time"] = record.seconds
     return results
 
 

@@ -23,7 +23,7 @@ from . import validate
 from .checks.common import raised_text
 from .evidence import declare
 from .gates import CALL_GROUPS, constant_answer
-from .misconceptions import STUB_OF, describe
+from .misconceptions import STUB_OF, Named, describe
 from .misconceptions import name as name_misconception
 from .rubric import GROUPS, Test, cases_of
 from .rubric_file import tests_in_force
@@ -52,7 +52,7 @@ class TestResult:
     output: str
     hidden: bool
     evidence: dict = field(default_factory=dict)
-    misconception: dict | None = None
+    misconception: Named | None = None
 
     @property
     def passed(self) -> bool:
@@ -160,16 +160,16 @@ def _settle_integration_candidates(results: list[TestResult], gates: dict) -> No
     """
     failing = {r.stub for r in results if r.score < r.max_score}
     for result in results:
-        record = result.misconception
-        if result.stub != "integration" or not record or not record.get("candidates"):
+        named = result.misconception
+        if result.stub != "integration" or not named or not named.candidates:
             continue
-        stubs = {c: STUB_OF[c] for c in record["candidates"]}
+        stubs = {c: STUB_OF[c] for c in named.candidates}
         if any(gates.get(stub) for stub in stubs.values()):
             kept = []
         else:
             kept = [c for c, stub in stubs.items() if stub in failing]
-        result.misconception = (name_misconception(kept[0], record["evidence"])
-                                if len(kept) == 1 else record if len(kept) == 2 else None)
+        result.misconception = (name_misconception(kept[0], named.evidence)
+                                if len(kept) == 1 else named if len(kept) == 2 else None)
 
 
 def _add_rerun_snippets(tests, results: list[TestResult]) -> None:

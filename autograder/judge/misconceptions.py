@@ -18,10 +18,56 @@ class Misconception:
     chapter: str
     lesson: str
 
-    def named(self, evidence: str) -> dict:
-        """The record of this misconception as seen in one run."""
-        return {"id": self.id, "title": self.title, "chapter": self.chapter,
-                "lesson": self.lesson, "evidence": evidence}
+    def named(self, evidence: str) -> Named:
+        """This misconception as seen in one run."""
+        return Named(self.id, self.title, self.chapter, self.lesson, evidence)
+
+
+@dataclass(frozen=True)
+class Named:
+    """A misconception the judge named for one test, with the run's evidence.
+
+    Attributes
+    ----------
+    id : str
+        The catalogue's id; ``a|b`` for two the evidence cannot tell apart.
+    title, chapter, lesson : str
+        As in the catalogue (both entries' for two).
+    evidence : str
+        What in the student's run shows it, in words for the student.
+    candidates : tuple of str
+        The two ids when the evidence cannot tell them apart; empty for one.
+    """
+
+    id: str
+    title: str
+    chapter: str
+    lesson: str
+    evidence: str
+    candidates: tuple[str, ...] = ()
+
+    def to_json(self) -> dict:
+        """As plain data for ``grading.json`` (``candidates`` only when there are two)."""
+        data = {"id": self.id, "title": self.title, "chapter": self.chapter,
+                "lesson": self.lesson, "evidence": self.evidence}
+        if self.candidates:
+            data["candidates"] = list(self.candidates)
+        return data
+
+    @classmethod
+    def from_json(cls, data: dict) -> Named:
+        """The inverse of :meth:`to_json`.
+
+        Raises
+        ------
+        KeyError, TypeError
+            If ``data`` lacks a field, or it or a field is of another type.
+        """
+        fields = [data[key] for key in ("id", "title", "chapter", "lesson", "evidence")]
+        candidates = tuple(data.get("candidates") or ())
+        if not all(isinstance(value, str) for value in (*fields, *candidates)):
+            raise TypeError("a misconception's fields are strings")
+        return cls(*fields, candidates)
 
 
 _ALL = (
@@ -127,28 +173,26 @@ STUB_OF = {m.id: next((stub for stub, ids in _CALL_STUBS.items() if m.id in ids)
            for m in _ALL}
 
 
-def name(misconception_id: str, evidence: str) -> dict:
-    """The record of a misconception, with the run's own evidence."""
+def name(misconception_id: str, evidence: str) -> Named:
+    """The misconception ``misconception_id``, with the run's own evidence."""
     return CATALOGUE[misconception_id].named(evidence)
 
 
-def either(first: str, second: str, evidence: str) -> dict:
-    """The record of two misconceptions the evidence cannot tell apart."""
+def either(first: str, second: str, evidence: str) -> Named:
+    """Two misconceptions the evidence cannot tell apart."""
     a, b = CATALOGUE[first], CATALOGUE[second]
-    return {"id": f"{a.id}|{b.id}", "title": f"{a.title}, or {b.title[0].lower()}{b.title[1:]}",
-            "chapter": a.chapter if a.chapter == b.chapter else f"{a.chapter}; {b.chapter}",
-            "lesson": f"Either: {a.lesson} Or: {b.lesson}", "evidence": evidence,
-            "candidates": [a.id, b.id]}
+    return Named(f"{a.id}|{b.id}", f"{a.title}, or {b.title[0].lower()}{b.title[1:]}",
+                 a.chapter if a.chapter == b.chapter else f"{a.chapter}; {b.chapter}",
+                 f"Either: {a.lesson} Or: {b.lesson}", evidence, (a.id, b.id))
 
 
-def candidates(record: dict) -> list[str]:
-    """The misconception ids a record names: one, or the two it cannot tell apart."""
-    return list(record.get("candidates") or [record["id"]])
+def candidates(named: Named) -> list[str]:
+    """The misconception ids ``named`` names: one, or the two it cannot tell apart."""
+    return list(named.candidates or [named.id])
 
 
-def describe(record: dict) -> str:
+def describe(named: Named) -> str:
     """Markdown paragraph naming the misconception for the student."""
-    lead = ("Likely misconception, one of two" if record.get("candidates")
-            else "Likely misconception")
-    return (f"**{lead}: {record['title']}** ({record['chapter']} of the lesson, in your "
-            f"LESSON.md). {record['evidence']} {record['lesson']}")
+    lead = "Likely misconception, one of two" if named.candidates else "Likely misconception"
+    return (f"**{lead}: {named.title}** ({named.chapter} of the lesson, in your "
+            f"LESSON.md). {named.evidence} {named.lesson}")

@@ -12,32 +12,41 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+from autograder.grade.record import GradingRecord
+
 from .rubric import GROUPS
 from .rubric_file import tests_in_force
 
 MAX_EXAMPLE = 700
 
 
-def graded_records(graded: Path) -> list[dict]:
-    """The grading records of an ``astar-kit grade`` output folder, by student."""
-    return [json.loads(p.read_text()) for p in sorted(graded.glob("*/grading.json"))]
+def graded_records(graded: Path) -> list[GradingRecord]:
+    """The grading records of an ``astar-kit grade`` output folder, by student.
+
+    Raises
+    ------
+    ValueError
+        If a ``grading.json`` is not a record of this kit (``RecordError``).
+    """
+    return [GradingRecord.from_json(json.loads(p.read_text()))
+            for p in sorted(graded.glob("*/grading.json"))]
 
 
-def example_messages(records: list[dict]) -> dict[str, tuple[str, str]]:
+def example_messages(records: list[GradingRecord]) -> dict[str, tuple[str, str]]:
     """Test name -> (student, output) of one failure among ``records``.
 
     A failure from a real bug is preferred to one from an unwritten stub.
     """
     examples: dict[str, tuple[str, str]] = {}
     for record in records:
-        if record.get("status") != "ok":
+        if record.status != "ok":
             continue  # a load failure says nothing about one test
-        for test in record["tests"]:
-            if test["score"] >= test["max_score"]:
+        for test in record.tests:
+            if test.passed:
                 continue
-            known = examples.get(test["name"])
-            if known is None or (_unwritten(known[1]) and not _unwritten(test["output"])):
-                examples[test["name"]] = (record["student"], test["output"])
+            known = examples.get(test.name)
+            if known is None or (_unwritten(known[1]) and not _unwritten(test.output)):
+                examples[test.name] = (record.student, test.output)
     return examples
 
 
@@ -87,7 +96,7 @@ def table() -> str:
     return "\n".join(lines)
 
 
-def bug_costs(records: list[dict]) -> str:
+def bug_costs(records: list[GradingRecord]) -> str:
     """What each graded bug costs: a markdown table, dearest first.
 
     Every record graded normally that lost points is a row: the points it
@@ -96,15 +105,14 @@ def bug_costs(records: list[dict]) -> str:
     """
     rows = []
     for record in records:
-        lost = round(record["max"] - record["total"], 4)
-        if record.get("status") != "ok" or lost <= 0:
+        lost = round(record.max_total - record.total, 4)
+        if record.status != "ok" or lost <= 0:
             continue
-        failed = [t["name"] for t in record["tests"] if t["score"] < t["max_score"]]
-        named = sorted({t["misconception"]["title"] for t in record["tests"]
-                        if t.get("misconception")})
-        if len(failed) == len(record["tests"]):
+        failed = [t.name for t in record.tests if not t.passed]
+        named = sorted({t.misconception.title for t in record.tests if t.misconception})
+        if len(failed) == len(record.tests):
             failed = [f"all {len(failed)} tests"]
-        rows.append((-lost, record["student"], failed, named))
+        rows.append((-lost, record.student, failed, named))
     lines = ["| sample | points lost | tests failed | misconception named |", "|---|---|---|---|"]
     lines += [f"| `{student}` | {-minus:g} | {', '.join(_code(t) for t in failed)} | "
               f"{'; '.join(named) or '-'} |" for minus, student, failed, named in sorted(rows)]
@@ -115,7 +123,7 @@ def _code(test: str) -> str:
     return test if test.startswith("all ") else f"`{test}`"
 
 
-def render(records: list[dict]) -> str:
+def render(records: list[GradingRecord]) -> str:
     """The whole page, with examples and costs taken from ``records``."""
     examples = example_messages(records)
     total = sum(t.points for t in tests_in_force())

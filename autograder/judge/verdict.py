@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from .misconceptions import Named
+
 
 @dataclass
 class Verdict:
@@ -18,19 +20,19 @@ class Verdict:
         Markdown for the student: what was expected and what happened.
     evidence : dict
         Plain facts from the run (for misconception diagnosis and reports).
-    misconception : dict or None
+    misconception : Named or None
         The misconception the evidence singles out, if one does.
     """
 
     fraction: float
     message: str
     evidence: dict = field(default_factory=dict)
-    misconception: dict | None = None
+    misconception: Named | None = None
 
-    def naming(self, record: dict | None) -> Verdict:
-        """This verdict with ``record`` as its misconception (None: unchanged)."""
-        if record is not None and not self.passed:
-            self.misconception = record
+    def naming(self, named: Named | None) -> Verdict:
+        """This verdict with ``named`` as its misconception (None: unchanged)."""
+        if named is not None and not self.passed:
+            self.misconception = named
         return self
 
     @property

@@ -28,6 +28,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import nbformat
 
@@ -43,6 +44,9 @@ from .gradebook import (
     write_scores,
 )
 
+if TYPE_CHECKING:
+    from autograder.grade.record import GradingRecord
+
 OUTPUT = "astar-kit"
 
 
@@ -52,7 +56,7 @@ class Autograded:
 
     Attributes
     ----------
-    records : list of dict
+    records : list of GradingRecord
         The kit's record of each student.
     reports : list of str
         The students who got a report notebook.
@@ -64,7 +68,7 @@ class Autograded:
         Every student with a submission folder of the assignment.
     """
 
-    records: list[dict]
+    records: list[GradingRecord]
     reports: list[str]
     out: Path
     entries: dict[str, GradebookEntry]
@@ -116,18 +120,19 @@ def read_lateness(coursedir, assignment: str) -> dict:
         return lateness(coursedir, gradebook, assignment, students)
 
 
-def report_notebook(released: nbformat.NotebookNode, record: dict) -> nbformat.NotebookNode:
+def report_notebook(released: nbformat.NotebookNode,
+                    record: GradingRecord) -> nbformat.NotebookNode:
     """Return the released notebook with the kit's report of ``record`` in each graded cell."""
     notebook = nbformat.from_dict(released)
-    tests = {test["name"]: test for test in record["tests"]}
+    tests = {test.name: test for test in record.tests}
     for index, cell in enumerate(notebook.cells, start=1):
         kit = cell_of(cell.get("metadata", {}).get("nbgrader", {}).get("grade_id", ""))
         if kit is None or cell.cell_type != "code":
             continue
-        lines = [summary.Line(name, float(tests[name]["score"]), float(tests[name]["max_score"]))
+        lines = [summary.Line(name, float(tests[name].score), float(tests[name].max_score))
                  for name in kit.tests if name in tests]
         score = round(sum(line.score for line in lines), 4)
-        report = "\n".join(summary.render(kit.stub, lines, record.get("status", "ok"))) + "\n"
+        report = "\n".join(summary.render(kit.stub, lines, record.status)) + "\n"
         cell.outputs = [
             nbformat.v4.new_output("stream", name="stdout", text=report),
             nbformat.v4.new_output("execute_result", data={"text/plain": repr(score)},
@@ -137,7 +142,8 @@ def report_notebook(released: nbformat.NotebookNode, record: dict) -> nbformat.N
     return notebook
 
 
-def write_report_notebooks(coursedir, assignment: str, records: list[dict]) -> list[str]:
+def write_report_notebooks(coursedir, assignment: str,
+                           records: list[GradingRecord]) -> list[str]:
     """Write a report notebook for each student nbgrader has not autograded; return them.
 
     A notebook nbgrader already wrote is kept: it is the record of what
@@ -150,7 +156,7 @@ def write_report_notebooks(coursedir, assignment: str, records: list[dict]) -> l
     released = nbformat.read(released_path, as_version=4)
     written = []
     for record in records:
-        folder = Path(coursedir.format_path(coursedir.autograded_directory, record["student"],
+        folder = Path(coursedir.format_path(coursedir.autograded_directory, record.student,
                                             assignment))
         target = folder / NOTEBOOK
         if target.exists():
@@ -158,7 +164,7 @@ def write_report_notebooks(coursedir, assignment: str, records: list[dict]) -> l
         folder.mkdir(parents=True, exist_ok=True)
         nbformat.write(report_notebook(released, record), str(target))
         os.chmod(target, 0o644)
-        written.append(record["student"])
+        written.append(record.student)
     return written
 
 

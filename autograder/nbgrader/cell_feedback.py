@@ -32,6 +32,7 @@ import nbformat
 from autograder.feedback.report import stub_section
 from autograder.grade.batch import is_done
 from autograder.grade.outputs import read_record
+from autograder.grade.record import GradingRecord
 from autograder.grade.submission import Submission
 from autograder.sandbox.limits import Limits
 
@@ -43,7 +44,7 @@ from .drivers import supplied_reason
 UNEXPLAINED = ("grader_error", "judge_budget")
 KIT_RECORD = "the record of astar-kit nbgrader autograde"
 GRADED_NOW = "a grading made now"
-Grader = Callable[[Submission], dict]
+Grader = Callable[[Submission], GradingRecord]
 
 
 def submitted_module(coursedir, assignment: str, student: str) -> Path | None:
@@ -61,7 +62,7 @@ def submitted_module(coursedir, assignment: str, student: str) -> Path | None:
     return None
 
 
-def kit_record(root: Path, assignment: str, submission: Submission) -> dict | None:
+def kit_record(root: Path, assignment: str, submission: Submission) -> GradingRecord | None:
     """Return the record ``astar-kit nbgrader autograde`` wrote for this very file, or None.
 
     Only a record of the same bytes, graded by the same rubric without a
@@ -84,7 +85,7 @@ def _workers():
     return pool
 
 
-def grade_now(submission: Submission) -> dict:
+def grade_now(submission: Submission) -> GradingRecord:
     """Grade ``submission`` in a grading worker, as ``astar-kit grade`` does; return its record.
 
     The worker process has the batch's CPU and memory budgets, so a
@@ -100,14 +101,14 @@ class Basis(NamedTuple):
 
     Attributes
     ----------
-    record : dict or None
+    record : GradingRecord or None
         The grading record; None when there is none to use.
     origin : str
         Where it came from, for the instructor's log (``KIT_RECORD`` or
         ``GRADED_NOW``), or why there is no record, in words for the student.
     """
 
-    record: dict | None
+    record: GradingRecord | None
     origin: str
 
 
@@ -132,18 +133,18 @@ def trusted_record(coursedir, assignment: str, student: str,
     record, origin = kit_record(Path(coursedir.root), assignment, submission), KIT_RECORD
     if record is None:
         record, origin = grade(submission), GRADED_NOW
-    if record.get("status") in UNEXPLAINED:
-        return Basis(None, f"the grader could not explain it ({record.get('message', '')})")
+    if record.status in UNEXPLAINED:
+        return Basis(None, f"the grader could not explain it ({record.message})")
     return Basis(record, origin)
 
 
-def score_note(record: dict, stub: str, score: float | None) -> str | None:
+def score_note(record: GradingRecord, stub: str, score: float | None) -> str | None:
     """Say so when the cell's score differs from the grading the explanation comes from.
 
     The cell's score is the gradebook's (after any manual grade); a case
     that ran near its time limit can also end differently in two gradings.
     """
-    graded = round(sum(t["score"] for t in record["tests"] if t["stub"] == stub), 4)
+    graded = record.subtotal(stub)
     if score is None or abs(float(score) - graded) <= 1e-6:
         return None
     return (f"This cell's score is {float(score):g}; the grading of your `{SUBMISSION}` that "
@@ -170,7 +171,7 @@ def explanation(basis: Basis, stub: str, visibility: str, score: float | None,
         Markdown notes on the whole submission, for the first of the kit's cells.
     """
     if basis.record is None:  # nothing to explain with: say why, and nothing else
-        record = {"message": "", "tests": []}
+        record = GradingRecord(student="")
         notes = [*notes, f"The details of this cell are missing: {basis.origin}."]
     else:
         record = basis.record

@@ -172,21 +172,18 @@ def _run_autograde(args: argparse.Namespace) -> int:
 
 def _print_outcome(done, assignment: str) -> None:
     """Say what the instructor must know: where things are, who is late, who needs a look."""
-    from autograder.grade.late import from_record
-
     print(f"graded {len(done.records)} submissions of {assignment}; the kit's results are in "
           f"{done.out}/ (summary.html), the scores in the gradebook")
     if done.reports:
         print(f"  wrote report notebooks for formgrader and feedback: {', '.join(done.reports)}")
     for record in done.records:
-        entry = done.entries.get(record["student"])
-        late = from_record(record.get("late"))
+        entry = done.entries.get(record.student)
+        late = record.late
         if late is not None:
             penalty = f"; late penalty {entry.penalty:g} points" if entry else ""
-            print(f"  late: {record['student']} by {late.describe()}: {late.evidence}{penalty}")
-    attention = [r for r in done.records if r["status"] != "ok" or r.get("note")]
+            print(f"  late: {record.student} by {late.describe()}: {late.evidence}{penalty}")
+    attention = [r for r in done.records if r.status != "ok" or r.note]
     if attention:
-        shown = ", ".join(f"{r['student']} ({r.get('note') or r['status']})"
-                          for r in attention[:8])
+        shown = ", ".join(f"{r.student} ({r.note or r.status})" for r in attention[:8])
         print(f"  {len(attention)} need attention: {shown}" + (", ..." if len(attention) > 8
                                                               else ""))

@@ -10,7 +10,7 @@ gradebook so that formgrader, ``nbgrader generate_feedback`` and
 2. :func:`kit_cells` finds the kit's graded cells of the assignment in the
    gradebook (put there by ``nbgrader generate_assignment``) and checks
    their points against the rubric;
-3. :func:`cell_scores` sums a record's tests per cell;
+3. :func:`cell_scores` takes a record's subtotal per cell;
 4. :func:`ensure_submission` creates the student and the submission if
    needed (``add_submission`` mirrors every notebook and grade cell, so no
    nbgrader autograde has to run first);
@@ -34,8 +34,12 @@ from collections.abc import Iterable
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .cells import cell_of
+
+if TYPE_CHECKING:
+    from autograder.grade.record import GradingRecord
 from .course import CONFIG
 
 
@@ -122,27 +126,19 @@ def kit_cells(gradebook, assignment: str) -> list[KitCell]:
     return cells
 
 
-def cell_scores(record: dict, cells: Iterable[KitCell]) -> dict[str, float]:
-    """Return grade id -> the record's score for that cell, clamped to its points.
-
-    A test's cell is its ``stub`` (or, for records without one, the part of
-    its name before the first dot).
+def cell_scores(record: GradingRecord, cells: Iterable[KitCell]) -> dict[str, float]:
+    """Return grade id -> the record's subtotal of that cell's stub, clamped to its points.
 
     Raises
     ------
     GradebookError
         If the record's tests of a cell are worth other points than the cell.
     """
-    totals: dict[str, list[float]] = {}
-    for test in record["tests"]:
-        stub = test.get("stub") or test["name"].split(".", 1)[0]
-        score, maximum = totals.setdefault(stub, [0.0, 0.0])
-        totals[stub] = [score + float(test["score"]), maximum + float(test["max_score"])]
     scores = {}
     for cell in cells:
-        score, maximum = totals.get(cell.stub, (0.0, 0.0))
+        score, maximum = float(record.subtotal(cell.stub)), float(record.max_of(cell.stub))
         if abs(maximum - cell.max_score) > 1e-9:
-            raise GradebookError(f"{record['student']}: the tests of {cell.stub} are worth "
+            raise GradebookError(f"{record.student}: the tests of {cell.stub} are worth "
                                  f"{maximum:g} points in the record but the cell "
                                  f"{cell.grade_id} is worth {cell.max_score:g}")
         scores[cell.grade_id] = round(min(max(score, 0.0), cell.max_score), 4)
@@ -170,7 +166,8 @@ def ensure_submission(gradebook, assignment: str, student: str, timestamp=None):
     return submission
 
 
-def write_scores(course_dir: Path, assignment: str, records: Iterable[dict]) -> list[str]:
+def write_scores(course_dir: Path, assignment: str,
+                 records: Iterable[GradingRecord]) -> list[str]:
     """Write the kit's scores of ``records`` into the course's gradebook.
 
     Parameters
@@ -179,10 +176,8 @@ def write_scores(course_dir: Path, assignment: str, records: Iterable[dict]) -> 
         The nbgrader course (holding ``nbgrader_config.py``).
     assignment : str
         The assignment id.
-    records : iterable of dict
-        What the batch writes to ``<student>/grading.json``: at least
-        ``student`` and ``tests`` (each with ``name``, ``score``,
-        ``max_score`` and, usually, ``stub``).
+    records : iterable of GradingRecord
+        The batch's records (``<student>/grading.json``).
 
     Returns
     -------
@@ -203,7 +198,7 @@ def write_scores(course_dir: Path, assignment: str, records: Iterable[dict]) -> 
         cells = kit_cells(gradebook, assignment)
         # Every record is checked before the first write (nbgrader's API
         # commits as it creates students and submissions).
-        scores = {record["student"]: cell_scores(record, cells) for record in records}
+        scores = {record.student: cell_scores(record, cells) for record in records}
         for student, cell_score in scores.items():
             ensure_submission(gradebook, assignment, student,
                               _submitted_timestamp(coursedir, assignment, student))

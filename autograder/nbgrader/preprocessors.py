@@ -172,7 +172,7 @@ class KitFeedback(NbGraderPreprocessor):
             self.log.warning("%s: the kit's cells are not explained: %s", who, origin)
         else:
             self.log.info("%s: the kit's cells explained from %s", who, origin)
-        self._notes = list(record.get("notes") or []) if record else []
+        self._notes = list(record.notes) if record else []
         return super().preprocess(nb, resources)
 
     def preprocess_cell(self, cell, resources, cell_index):

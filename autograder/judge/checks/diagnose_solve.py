@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from ..evidence import declare
 from ..labels import FORM_MISCONCEPTION, form_evidence, heuristic_form
-from ..misconceptions import either, name
+from ..misconceptions import Named, either, name
 from ..problems import Problem, State
 from ..replay import Replay, close, decode_labels, decode_states
 from .common import fmt_state
@@ -30,7 +30,7 @@ def labels_at(observation: dict, step: int | None) -> tuple[dict, dict]:
     return decode_labels(snap.get("g")), decode_labels(snap.get("f"))
 
 
-def from_form(problem: Problem, g: dict, f: dict) -> dict | None:
+def from_form(problem: Problem, g: dict, f: dict) -> Named | None:
     """A misconception when the labels show a priority other than g + h.
 
     The forms are told apart by Euclidean and Manhattan distances, which
@@ -44,7 +44,7 @@ def from_form(problem: Problem, g: dict, f: dict) -> dict | None:
     return name(misconception, form_evidence(form)) if misconception else None
 
 
-def _dijkstra_only(problem: Problem, g: dict, f: dict) -> dict | None:
+def _dijkstra_only(problem: Problem, g: dict, f: dict) -> Named | None:
     states = [s for s in g if s in f and s != problem.start and isinstance(g[s], float)
               and isinstance(f[s], float)]
     telling = [s for s in states if problem.h(s) > 0]
@@ -70,7 +70,7 @@ def expanded_states(observation: dict) -> list[State]:
             if isinstance(e.get("x"), list) and len(e["x"]) == 2]
 
 
-def from_reexpansion(observation: dict, show=fmt_state) -> dict | None:
+def from_reexpansion(observation: dict, show=fmt_state) -> Named | None:
     """Why a state was expanded twice, when the run shows it.
 
     A state expanded twice in a row cannot have been put back by a
@@ -108,7 +108,7 @@ def _snapshot_before(observation: dict, i: int) -> dict:
     return final if isinstance(final, dict) else {}
 
 
-def from_no_expansions(observation: dict) -> dict | None:
+def from_no_expansions(observation: dict) -> Named | None:
     """own_successors when solve() searched without ever calling get_neighbors."""
     if observation.get("expansions"):
         return None
@@ -121,7 +121,7 @@ def from_no_expansions(observation: dict) -> dict | None:
                 f"{labelled} states and closed {closed}.")
 
 
-def from_step_costs(problem: Problem, snap: dict, own_distance: bool = False) -> dict | None:
+def from_step_costs(problem: Problem, snap: dict, own_distance: bool = False) -> Named | None:
     """constant_step_cost when every g is one constant times the moves from the start.
 
     Named only when some of those routes really cost something else, so a
@@ -132,7 +132,7 @@ def from_step_costs(problem: Problem, snap: dict, own_distance: bool = False) ->
     return _constant_step(problem, *labelled_routes(problem, snap), own_distance)
 
 
-def _constant_step(problem: Problem, g: dict, routes: dict, own_distance: bool) -> dict | None:
+def _constant_step(problem: Problem, g: dict, routes: dict, own_distance: bool) -> Named | None:
     if len(routes) < 2:
         return None
     first = next(iter(routes))
@@ -153,7 +153,7 @@ def _constant_step(problem: Problem, g: dict, routes: dict, own_distance: bool) 
     return name("constant_step_cost", evidence)
 
 
-def _stale_parents(problem: Problem, g: dict, routes: dict) -> dict | None:
+def _stale_parents(problem: Problem, g: dict, routes: dict) -> Named | None:
     """parent_not_updated when came_from leads along a dearer route than g says."""
     for s, (_, cost) in routes.items():
         if cost > g[s] and not close(cost, g[s]):
@@ -188,7 +188,7 @@ def _route_cost(problem: Problem, s: State, parent: dict) -> tuple[int, float] |
     return (moves, cost) if moves else None
 
 
-def from_run(problem: Problem, observation: dict, own_distance: bool = False) -> dict | None:
+def from_run(problem: Problem, observation: dict, own_distance: bool = False) -> Named | None:
     """What the final labels of a run whose result was wrong show, if anything."""
     final = observation.get("final") if isinstance(observation.get("final"), dict) else {}
     named = from_no_expansions(observation) or from_reexpansion(observation)
@@ -201,7 +201,7 @@ def from_run(problem: Problem, observation: dict, own_distance: bool = False) ->
             or from_form(problem, g, decode_labels(final.get("f"))))
 
 
-def from_replay(problem: Problem, observation: dict, run: Replay) -> dict | None:
+def from_replay(problem: Problem, observation: dict, run: Replay) -> Named | None:
     """The misconception a failed replay points at, if the evidence singles one out."""
     facts, show = run.evidence, problem.label
     state = tuple(facts["state"]) if facts.get("state") else None
@@ -255,14 +255,14 @@ SLIP_MISCONCEPTIONS = {"reversed": "path_reversed", "start_missing": "start_miss
                        "goal_missing": "goal_missing"}
 
 
-def from_slip(slip: str) -> dict | None:
+def from_slip(slip: str) -> Named | None:
     """The misconception of a slip in how the path was written out, if it has one."""
     if slip in SLIP_MISCONCEPTIONS:
         return name(SLIP_MISCONCEPTIONS[slip], "See the path above.")
     return None
 
 
-def from_path(evidence: dict) -> dict | None:
+def from_path(evidence: dict) -> Named | None:
     """A misconception shown by the shape of the returned path."""
     problem = evidence.get("path_problem")
     if problem == "off_grid" and evidence.get("state"):
