@@ -20,8 +20,9 @@ from autograder.sandbox.runner import RunOutcome, run_request
 
 from . import validate
 from .checks.common import raised_text
+from .evidence import declare
 from .gates import CALL_GROUPS, constant_answer
-from .misconceptions import STUB_OF, describe
+from .misconceptions import STUB_OF, Named, describe
 from .misconceptions import name as name_misconception
 from .rubric import GROUPS, Test, cases_of
 from .rubric_file import tests_in_force
@@ -32,6 +33,8 @@ Runner = Callable[[bytes, dict, Limits], RunOutcome]
 CANONICAL = CALL_STUBS
 # The stubs taken from the student in each group's run: its own, or all four.
 STUDENT_STUBS = {**{stub: (stub,) for stub in STUBS}, "integration": STUBS}
+# grader_error is written here (_kit_failure), missing by the checks (checks/common.py).
+EVIDENCE_READ = declare(__name__, {"grader_error", "missing"})
 # Status of a whole submission, most serious first.
 STATUS_ORDER = ("grader_error", "syntax_error", "import_error", "missing_class", "crashed",
                 "timeout", "missing_method", "ok")
@@ -48,7 +51,7 @@ class TestResult:
     output: str
     hidden: bool
     evidence: dict = field(default_factory=dict)
-    misconception: dict | None = None
+    misconception: Named | None = None
 
     @property
     def passed(self) -> bool:
@@ -156,16 +159,16 @@ def _settle_integration_candidates(results: list[TestResult], gates: dict) -> No
     """
     failing = {r.stub for r in results if r.score < r.max_score}
     for result in results:
-        record = result.misconception
-        if result.stub != "integration" or not record or not record.get("candidates"):
+        named = result.misconception
+        if result.stub != "integration" or not named or not named.candidates:
             continue
-        stubs = {c: STUB_OF[c] for c in record["candidates"]}
+        stubs = {c: STUB_OF[c] for c in named.candidates}
         if any(gates.get(stub) for stub in stubs.values()):
             kept = []
         else:
             kept = [c for c, stub in stubs.items() if stub in failing]
-        result.misconception = (name_misconception(kept[0], record["evidence"])
-                                if len(kept) == 1 else record if len(kept) == 2 else None)
+        result.misconception = (name_misconception(kept[0], named.evidence)
+                                if len(kept) == 1 else named if len(kept) == 2 else None)
 
 
 def _add_rerun_snippets(tests, results: list[TestResult]) -> None:
