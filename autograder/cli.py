@@ -22,7 +22,7 @@ COMMANDS = {
                "write grades.csv into a Canvas or Moodle gradebook file for import"),
     "gradescope-bundle": ("autograder.gradescope.command",
                           "build the autograder zip for Gradescope"),
-    "rubric": ("autograder.judge.rubric_command", "print the grading rubric (docs/rubric.md)"),
+    "rubric": ("autograder.rubric.command", "print the grading rubric (docs/rubric.md)"),
     "nbgrader": ("autograder.nbgrader.command",
                  "run the homework as an nbgrader course: init, verify-release, autograde"),
 }

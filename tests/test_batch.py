@@ -22,10 +22,10 @@ from corpus.materialize import materialize
 from autograder.grade.batch import run_batch
 from autograder.grade.discover import discover
 from autograder.grade.outputs import dumps
-from autograder.grade.record import GradingRecord
 from autograder.grade.submission import Submission
 from autograder.grade.workers import WorkerPool
 from autograder.limits import Limits
+from autograder.record import GradingRecord
 from autograder.sandbox.pool import ServerPool
 from autograder.sandbox.reaper import descendants
 

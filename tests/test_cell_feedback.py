@@ -24,7 +24,6 @@ from traitlets.config import Config
 
 from autograder.feedback.report import stub_section
 from autograder.grade.outputs import RECORD, dumps
-from autograder.grade.record import GradingRecord, TestEntry
 from autograder.grade.records import grade_one
 from autograder.grade.submission import Submission
 from autograder.limits import Limits
@@ -32,6 +31,7 @@ from autograder.nbgrader import cell_feedback
 from autograder.nbgrader.autograde import OUTPUT
 from autograder.nbgrader.cells import SUBMISSION, cell_of
 from autograder.nbgrader.preprocessors import ClearStudentOutputs, HideHiddenTests, KitFeedback
+from autograder.record import GradingRecord, TestEntry
 from autograder.sandbox.pool import ServerPool
 
 ASSIGNMENT = "hw2"

@@ -11,8 +11,8 @@ import pytest
 from autograder.cli import main
 from autograder.grade.archive import MAX_SOURCE_BYTES, safe_member_path
 from autograder.grade.discover import InputError, discover
-from autograder.grade.late import parse_time
 from autograder.grade.records import source_of
+from autograder.late import parse_time
 
 CODE = "class AStar:\n    pass\n"
 
@@ -358,8 +358,8 @@ def test_list_shows_the_derived_ids(tmp_path, capsys):
 
 def test_grade_exits_1_when_a_student_found_has_no_row(capsys):
     from autograder.grade.command import _without_row
-    from autograder.grade.record import GradingRecord
     from autograder.grade.submission import Submission
+    from autograder.record import GradingRecord
 
     found = [Submission("ada", None, "x"), Submission("bo", None, "y")]
     assert _without_row(found, [GradingRecord("ada")]) == 1

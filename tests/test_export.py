@@ -19,7 +19,7 @@ from autograder.cli import main
 from autograder.export.canvas import CANVAS
 from autograder.export.gradebook import format_score
 from autograder.grade.outputs import GRADES, grades_csv, read_grades
-from autograder.grade.record import GradingRecord
+from autograder.record import GradingRecord
 
 LMS = Path(__file__).parent / "lms"
 CANVAS_ONE = LMS / "canvas_gradebook.csv"

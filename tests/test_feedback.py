@@ -15,11 +15,11 @@ from PIL import Image
 
 from autograder.feedback.priorities import Failing, Priority, fix_first
 from autograder.feedback.report import write_feedback
-from autograder.grade.record import GradingRecord, TestEntry
 from autograder.grade.records import grade_one
 from autograder.grade.submission import Submission
 from autograder.judge.misconceptions import Named
 from autograder.limits import Limits
+from autograder.record import GradingRecord, TestEntry
 from autograder.sandbox.pool import ServerPool
 
 NAMES = ("reference", "four_connected", "own_tie_break", "bfs_order", "script_injection",

@@ -21,10 +21,10 @@ from corpus.materialize import source_of
 from PIL import Image
 
 from autograder.feedback.report import write_feedback
-from autograder.grade.record import GradingRecord
 from autograder.grade.records import grade_one
 from autograder.grade.submission import Submission
 from autograder.limits import Limits
+from autograder.record import GradingRecord
 from autograder.sandbox.pool import ServerPool
 
 BUGGY = "four_connected"  # one named misconception, and failures it does not explain

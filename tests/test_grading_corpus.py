@@ -25,8 +25,8 @@ from autograder.judge.evidence import READERS, unwritten
 from autograder.judge.misconceptions import CATALOGUE, candidates
 from autograder.judge.paths import check_path
 from autograder.judge.rubric import all_tests
-from autograder.judge.rubric_doc import bug_costs
 from autograder.judge.worlds import OPTIMAL
+from autograder.rubric.page import bug_costs
 from autograder.sandbox.pool import ServerPool
 
 RUBRIC_PAGE = Path(__file__).resolve().parents[1] / "docs" / "rubric.md"

@@ -23,7 +23,6 @@ import pytest
 from test_discover import LMS_NAMES
 
 from autograder.cli import main as astar_kit
-from autograder.grade.record import GradingRecord
 from autograder.grade.records import record_of
 from autograder.grade.submission import Submission
 from autograder.judge import engine
@@ -33,6 +32,7 @@ from autograder.nbgrader import cells, leaks, run_cell, summary
 from autograder.nbgrader.course import CONFIG, CourseError, CourseSpec, plan_course, write_course
 from autograder.nbgrader.gradebook import GradebookError, write_scores
 from autograder.nbgrader.preprocessors import ClearStudentOutputs, HideHiddenTests, KitFeedback
+from autograder.record import GradingRecord
 
 REPO = Path(__file__).resolve().parents[1]
 SOLUTION = REPO / "solutions" / "P1_astar.py"

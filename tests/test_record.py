@@ -10,14 +10,14 @@ import json
 
 import pytest
 
-from autograder.grade.late import Lateness
 from autograder.grade.outputs import dumps, grades_csv, gradescope_results, read_record
-from autograder.grade.record import GradingRecord, RecordError, SandboxLayers
 from autograder.grade.records import empty_result, record_of
 from autograder.grade.submission import Submission
 from autograder.judge import engine
 from autograder.judge.misconceptions import Named, either, name
 from autograder.judge.rubric import GROUPS, all_tests
+from autograder.late import Lateness
+from autograder.record import GradingRecord, RecordError, SandboxLayers
 
 KEYS = {"student", "origin", "note", "duplicate_of", "late", "source_sha256", "rubric",
         "status", "message", "total", "max", "subtotals", "notes", "tests", "seconds"}

@@ -3,7 +3,7 @@
 from pathlib import Path
 
 from autograder.judge.rubric import all_tests
-from autograder.judge.rubric_doc import table
+from autograder.rubric.page import table
 
 DOC = Path(__file__).resolve().parents[1] / "docs" / "rubric.md"
 

@@ -31,13 +31,13 @@ from adversarial.build import REPO, materialize
 
 from autograder.grade.batch import run_batch
 from autograder.grade.discover import discover
-from autograder.grade.record import GradingRecord
 from autograder.judge import validate
 from autograder.judge.engine import grade_source
 from autograder.limits import LAYERS, Limits, only_layers
 from autograder.probe import guard
 from autograder.probe.confinement import landlock, seccomp
 from autograder.probe.confinement.fsview import carve, interpreter_view
+from autograder.record import GradingRecord
 from autograder.sandbox.pool import ServerPool
 from autograder.sandbox.runner import RunOutcome, run_request
 from autograder.sandbox.spawn import spawn_interpreter

@@ -19,7 +19,6 @@ from similarity.copies import (
 )
 
 from autograder.grade import similarity_report
-from autograder.grade.record import GradingRecord, TestEntry
 from autograder.grade.report import render_markdown, write_summary
 from autograder.grade.similarity import (
     FLAG_SCORE,
@@ -37,6 +36,7 @@ from autograder.grade.similarity_report import (
 )
 from autograder.grade.submission import Submission
 from autograder.grade.summary import class_summary
+from autograder.record import GradingRecord, TestEntry
 
 ROOT = Path(__file__).resolve().parents[1]
 SOLUTIONS = {p.stem: p.read_text() for p in INDEPENDENT}

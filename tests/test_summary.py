@@ -9,8 +9,6 @@ import re
 import pytest
 
 from autograder.grade import outputs
-from autograder.grade.late import Lateness
-from autograder.grade.record import GradingRecord
 from autograder.grade.records import empty_result, record_of
 from autograder.grade.report import write_summary
 from autograder.grade.submission import Submission
@@ -18,6 +16,8 @@ from autograder.grade.summary import class_summary
 from autograder.judge import engine
 from autograder.judge.misconceptions import Named
 from autograder.judge.rubric import all_tests
+from autograder.late import Lateness
+from autograder.record import GradingRecord
 
 MANHATTAN = Named("manhattan_8conn", "Manhattan heuristic on an 8-connected grid", "Ch. 4",
                   "Use the Euclidean distance.", "f rose above g + h*.")

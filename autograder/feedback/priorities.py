@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from autograder.grade.record import GradingRecord, TestEntry
+    from autograder.record import GradingRecord, TestEntry
 
 NAMED, UNNAMED, HIDDEN, UNGRADED = "misconception", "unnamed", "hidden", "ungraded"
 NOT_GRADED = "Not graded:"  # how the judge starts a test it could not run at all

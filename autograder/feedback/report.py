@@ -27,11 +27,11 @@ from pathlib import Path
 import jinja2
 import mistune
 
-from autograder.grade.record import GradingRecord
 from autograder.judge.evidence import declare
 from autograder.judge.placement import shifted
 from autograder.judge.rubric import GROUPS
 from autograder.judge.worlds import by_name
+from autograder.record import GradingRecord
 
 from . import VISIBILITIES
 from .pictures import run_picture

@@ -27,12 +27,12 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from pathlib import Path
 
 from autograder.judge.placement import seed_for
+from autograder.late import as_record
 from autograder.limits import Limits
+from autograder.record import GradingRecord
 from autograder.sandbox import reaper
 
-from .late import as_record
 from .outputs import RECORD, atomic_write, dumps, read_record, write_class_files, write_student
-from .record import GradingRecord
 from .records import digest, rubric_version, source_of
 from .submission import Submission
 from .workers import WorkerPool

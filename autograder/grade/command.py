@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from .record import GradingRecord
+    from autograder.record import GradingRecord
 
 EPILOG = """\
 What SUBMISSION can be (any mix, several at once):
@@ -95,8 +95,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from autograder.late import parse_time
+
     from .discover import InputError, discover
-    from .late import parse_time
 
     if args.jobs < 1:
         return _fail("--jobs must be at least 1")

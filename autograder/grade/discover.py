@@ -25,7 +25,8 @@ from dataclasses import dataclass, field, replace
 from datetime import datetime
 from pathlib import Path
 
-from . import late
+from autograder import late
+
 from .archive import extract_zip
 from .layouts import Layout, from_folder, single_file
 from .lms import compile_patterns

@@ -14,7 +14,8 @@ import re
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from .late import parse_time
+from autograder.late import parse_time
+
 from .lms import LmsName, split_name
 from .submission import (
     FILENAME,

@@ -27,7 +27,8 @@ import re
 from dataclasses import dataclass
 from datetime import datetime
 
-from .late import parse_time
+from autograder.late import parse_time
+
 from .submission import FILENAME, InputError, is_submission_name
 
 CANVAS = r"(?P<student>.+?)_(?:(?P<late>(?i:late))_)?(?P<id>\d+)_(?P<subid>\d+)_"

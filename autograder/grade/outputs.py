@@ -15,9 +15,8 @@ import tempfile
 from pathlib import Path
 
 from autograder.judge.rubric import GROUPS
-
-from .late import Lateness
-from .record import GradingRecord
+from autograder.late import Lateness
+from autograder.record import GradingRecord
 
 # New columns go at the end: scripts read these files by position too.
 CSV_COLUMNS = ("student", "total", "max", *GROUPS, "status", "late", "seconds_late")

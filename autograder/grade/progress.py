@@ -7,7 +7,7 @@ from contextlib import contextmanager
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from .record import GradingRecord
+    from autograder.record import GradingRecord
 
 
 @contextmanager

@@ -18,10 +18,10 @@ from autograder.judge.placement import seed_for
 from autograder.judge.rubric import GROUPS
 from autograder.judge.rubric_file import tests_in_force
 from autograder.limits import Limits
+from autograder.record import GradingRecord, SandboxLayers, TestEntry
 from autograder.sandbox.layers import missing_layers
 from autograder.sandbox.runner import run_request
 
-from .record import GradingRecord, SandboxLayers, TestEntry
 from .submission import NO_SOURCE, Submission, read_source
 
 

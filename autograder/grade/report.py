@@ -13,10 +13,10 @@ from pathlib import Path
 import jinja2
 
 from autograder.judge.rubric import GROUPS
+from autograder.record import GradingRecord
 
 from . import plots
 from .outputs import atomic_write
-from .record import GradingRecord
 from .summary import NOT_COUNTED, class_summary
 
 HTML = "summary.html"

@@ -58,7 +58,7 @@ from typing import TYPE_CHECKING
 from autograder.judge.evidence import declare
 
 if TYPE_CHECKING:
-    from .record import GradingRecord
+    from autograder.record import GradingRecord
 
 K = 12                  # tokens per k-gram: about two lines of code
 WINDOW = 6              # winnowing window, in k-grams

@@ -21,8 +21,9 @@ from pathlib import Path
 
 import jinja2
 
+from autograder.record import GradingRecord
+
 from .outputs import atomic_write
-from .record import GradingRecord
 from .records import source_of
 from .similarity import Pair, Report, find_similar
 from .submission import Submission

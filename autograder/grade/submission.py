@@ -8,8 +8,7 @@ from datetime import datetime
 from pathlib import Path
 
 from autograder.assignment import FILENAME
-
-from .late import Lateness
+from autograder.late import Lateness
 
 # The largest file graded (and, in discovery, read to look for a class AStar):
 # a homework solution is a few kilobytes; anything near this is not one.
@@ -51,7 +50,7 @@ class Submission:
     late_mark : str or None
         Why an LMS file name marks it late, when one does (Canvas's ``_late_``).
     late : Lateness or None
-        The verdict of :func:`autograder.grade.late.judge`: None when on
+        The verdict of :func:`autograder.late.judge`: None when on
         time or when nothing says.
     """
 

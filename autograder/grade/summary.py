@@ -12,10 +12,10 @@ import statistics
 from pathlib import Path
 
 from autograder.judge.rubric import GROUPS
+from autograder.record import GradingRecord
 from autograder.sandbox.layers import warning_line
 
 from .outputs import test_names
-from .record import GradingRecord
 
 NOT_COUNTED = ("no_submission", "duplicate")
 SLOWEST = 10

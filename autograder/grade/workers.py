@@ -27,9 +27,9 @@ import time
 
 from autograder.judge.engine import Runner
 from autograder.limits import Limits
+from autograder.record import GradingRecord
 
 from .outputs import results_file, student_files
-from .record import GradingRecord
 from .records import empty_result, grade_one, record_of, source_of
 from .submission import Submission
 

@@ -48,7 +48,7 @@ from .gradebook import (
 )
 
 if TYPE_CHECKING:
-    from autograder.grade.record import GradingRecord
+    from autograder.record import GradingRecord
 
 OUTPUT = "astar-kit"
 

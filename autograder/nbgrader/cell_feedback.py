@@ -32,9 +32,9 @@ import nbformat
 from autograder.feedback.report import stub_section
 from autograder.grade.batch import is_done
 from autograder.grade.outputs import read_record
-from autograder.grade.record import GradingRecord
 from autograder.grade.submission import Submission
 from autograder.limits import Limits
+from autograder.record import GradingRecord
 
 from .autograde import OUTPUT
 from .cells import SUBMISSION

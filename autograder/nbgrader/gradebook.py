@@ -39,7 +39,7 @@ from typing import TYPE_CHECKING
 from .cells import cell_of
 
 if TYPE_CHECKING:
-    from autograder.grade.record import GradingRecord
+    from autograder.record import GradingRecord
 from .course import CONFIG
 
 

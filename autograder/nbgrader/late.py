@@ -24,7 +24,7 @@ import math
 from nbgrader.plugins import LateSubmissionPlugin
 from traitlets import Dict, Float, Unicode
 
-from autograder.grade.late import Lateness, by_time
+from autograder.late import Lateness, by_time
 
 DAY = 86400.0
 TIMESTAMP_SOURCE = "nbgrader's timestamp.txt"

@@ -18,9 +18,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from .rubric import all_tests
-    from .rubric_doc import graded_records, render
-    from .rubric_file import RubricError, table_text, use_rubric
+    from autograder.judge.rubric import all_tests
+    from autograder.judge.rubric_file import RubricError, table_text, use_rubric
+
+    from .page import graded_records, render
 
     if args.init is not None:
         if args.init.exists():

@@ -12,10 +12,9 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from autograder.grade.record import GradingRecord
-
-from .rubric import GROUPS
-from .rubric_file import tests_in_force
+from autograder.judge.rubric import GROUPS
+from autograder.judge.rubric_file import tests_in_force
+from autograder.record import GradingRecord
 
 MAX_EXAMPLE = 700
 

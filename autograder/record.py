@@ -20,8 +20,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from autograder.judge.misconceptions import Named
-
-from .late import Lateness, as_record, from_record
+from autograder.late import Lateness, as_record, from_record
 
 
 class RecordError(ValueError):
