@@ -163,6 +163,16 @@ def test_run_cell_scores_a_missing_file_zero(tmp_path, capsys):
     assert run_cell.main(["nonsense", "x.py"]) == 2
 
 
+def test_run_cell_grades_the_file_discovery_finds_as_every_path_does(tmp_path, capsys):
+    # nbgrader runs the cell beside the notebook; the file was handed in
+    # renamed, in a subfolder (astar-kit grade and Gradescope grade it too).
+    (tmp_path / "work").mkdir()
+    (tmp_path / "work" / "P1_astar-1.py").write_bytes(SOLUTION.read_bytes())
+    assert run_cell.main(["distance", str(tmp_path / "P1_astar.py")]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert float(lines[-1]) == 10 and "status: no_submission" not in lines
+
+
 def test_run_cell_matches_the_engine_on_one_group(tmp_path, capsys):
     from autograder.judge.engine import grade_source
 

@@ -18,6 +18,7 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
+from autograder.grade.layouts import student_folder
 from autograder.grade.records import empty_result
 from autograder.grade.submission import NO_SOURCE, read_source
 from autograder.judge.engine import SubmissionResult, grade_source
@@ -61,11 +62,23 @@ def read_submission(path: Path) -> tuple[bytes | None, str | None]:
     return read_source(path)
 
 
+def graded_file(path: Path) -> Path:
+    """The file the cell grades: ``path``, or the one discovery finds in its folder.
+
+    The cell names ``P1_astar.py`` beside the notebook; a student who handed
+    it in renamed or in a subfolder is graded as ``astar-kit grade`` and
+    ``astar-kit nbgrader autograde`` grade them (``layouts.student_folder``).
+    """
+    if path.is_file() or not path.parent.is_dir():
+        return path
+    return student_folder(path.parent, "notebook").path or path
+
+
 def grade_group(group: str, path: Path, weights: dict[str, float] | None = None
                 ) -> SubmissionResult:
     """Grade ``group``'s tests on the file at ``path``; never raises for what the file does."""
     tests = tests_of(group, weights)
-    source, problem = read_submission(path)
+    source, problem = read_submission(graded_file(path))
     if source is None:
         return empty_result("notebook", NO_SOURCE, problem, tests)
     return grade_source("notebook", source, tests=tests)
