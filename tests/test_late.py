@@ -6,7 +6,7 @@ from datetime import datetime, timedelta
 
 import pytest
 
-from autograder.grade import late
+from autograder import late
 from autograder.grade.submission import Submission
 
 DUE = datetime(2030, 1, 1, 17, 0, 0)

@@ -275,7 +275,7 @@ def _gated(verdict: Verdict, gate: Verdict | None) -> Verdict:
                                                                   **gate.evidence})
 
 
-def _endless_on_failure(case, failure: dict, outcome: RunOutcome) -> dict | None:
+def _endless_on_failure(case, failure: dict, outcome: RunOutcome) -> Named | None:
     """Name the endless loop when only the unreachable worlds ran out of time."""
     if failure["kind"] != "timeout" or case.facts.get("reachable", True):
         return None

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 
+from ..misconceptions import Named
 from ..misconceptions import name as name_misconception
 from ..problems import rect_spec
 from ..rubric import Case, Test
@@ -91,7 +92,7 @@ LENGTH_FORMS = (
 )
 
 
-def _length_form(values: list) -> dict | None:
+def _length_form(values: list) -> Named | None:
     """The misconception whose length formula fits every returned value, if one does."""
     if any(v is None for v in values):
         return None

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from collections import Counter
 
+from ..misconceptions import Named
 from ..misconceptions import name as name_misconception
 from ..problems import rect_spec
 from ..rubric import Case, Test, summary_of
@@ -151,7 +152,7 @@ def _no_self_no_duplicates(world, x, returned) -> list[str]:
     return problems
 
 
-def _four_connected(world, calls) -> dict | None:
+def _four_connected(world, calls) -> Named | None:
     """Every call returned exactly the axis neighbours, never a diagonal."""
     for x, returned in calls:
         if set(returned) - {x} != set(_around(world, x, CARDINAL)):
@@ -160,7 +161,7 @@ def _four_connected(world, calls) -> dict | None:
                               "neighbours and none of the 4 diagonals.")
 
 
-def _unfree(world, calls) -> dict | None:
+def _unfree(world, calls) -> Named | None:
     for x, returned in calls:
         bad = [s for s in returned if not world.is_free(s)]
         if bad:
@@ -170,7 +171,7 @@ def _unfree(world, calls) -> dict | None:
     return None
 
 
-def _drift(world, calls) -> dict | None:
+def _drift(world, calls) -> Named | None:
     for x, returned in calls:
         for s in returned:
             snapped = world.snap(s)
@@ -182,12 +183,12 @@ def _drift(world, calls) -> dict | None:
     return None
 
 
-def _off_grid(world, calls) -> dict | None:
+def _off_grid(world, calls) -> Named | None:
     """float_drift for rounding errors, resolution_ignored for steps of exactly 1."""
     return _drift(world, calls) or _unit_steps(world, calls)
 
 
-def _unit_steps(world, calls) -> dict | None:
+def _unit_steps(world, calls) -> Named | None:
     """Every neighbour off the grid lies a whole unit away: the step ignores the resolution."""
     resolution = world.resolution
     off = [(x, s) for x, returned in calls for s in returned if s not in set(
@@ -203,7 +204,7 @@ def _unit_steps(world, calls) -> dict | None:
                               f"away, on a grid of resolution {resolution:g}.")
 
 
-def _itself(world, calls) -> dict | None:
+def _itself(world, calls) -> Named | None:
     for x, returned in calls:
         if x in returned:
             return name_misconception("self_neighbor", f"`get_neighbors({fmt_state(x)})` "

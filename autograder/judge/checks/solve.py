@@ -12,6 +12,7 @@ from collections import Counter
 from functools import lru_cache, partial
 
 from .. import lesson, tables
+from ..evidence import declare
 from ..misconceptions import name as name_misconception
 from ..paths import SLIPS, check_path, decode_path, route_of
 from ..problems import Problem, graph_problem, grid4_problem, rect_problem
@@ -44,6 +45,9 @@ from .diagnose_solve import (
 from .outcome import return_note, solve_blocked
 
 GROUP = "solve"
+# What this module reads back from evidence: the state a replay finding is
+# about (to mark its table entry), and the exception a blocked run raised.
+EVIDENCE_READ = declare(__name__, {"state", "raised"})
 
 
 @lru_cache(maxsize=128)  # a batch's worlds differ per student: keep a few
