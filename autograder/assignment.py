@@ -1,4 +1,4 @@
-"""What the homework is, written once: the file, the class, the stubs.
+"""What the homework is, written once: the file, the class, the stubs, the given parts.
 
 Every part of the kit that needs the assignment's shape (the release
 builder, the probe, the judge, discovery, the nbgrader course) reads it
@@ -20,6 +20,16 @@ STUBS = ("is_free", "distance", "get_neighbors", "solve")
 CALL_STUBS = ("is_free", "distance", "get_neighbors")
 # The rubric's groups: one per stub, then all four together.
 GROUPS = (*STUBS, "integration")
+# The handout's given methods of the class: the grader runs the kit's copy of
+# each, whatever year's skeleton the student started from.
+GIVEN_METHODS = ("snap_to_grid", "find_best_est_cost_through", "reconstruct_path",
+                 "plot_path", "plot_tree")
+# The attributes the handout's constructor defines: the kit's values win.
+GIVEN_ATTRIBUTES = (
+    "statespace_lo", "statespace_hi", "occupancy", "resolution", "x_offset", "x_init",
+    "x_goal", "closed_set", "open_set", "est_cost_through", "cost_to_arrive", "came_from",
+    "path",
+)
 
 
 def resource_path(*parts: str) -> Path:

@@ -13,9 +13,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import cache
 
-from autograder.assignment import CALL_STUBS, FILENAME, STUBS, resource_path
+from autograder.assignment import CALL_STUBS, FILENAME, GIVEN_ATTRIBUTES, STUBS, resource_path
 from autograder.limits import Limits
-from autograder.probe.compose import GIVEN_ATTRIBUTES
 from autograder.sandbox.runner import RunOutcome, run_request
 
 from . import validate

@@ -16,23 +16,9 @@ import types
 
 import numpy as np
 
+from autograder.assignment import GIVEN_ATTRIBUTES, GIVEN_METHODS
+
 from . import encode
-
-GIVEN_METHODS = (
-    "snap_to_grid",
-    "find_best_est_cost_through",
-    "reconstruct_path",
-    "plot_path",
-    "plot_tree",
-)
-
-
-# The attributes the handout's constructor defines: the kit's values win.
-GIVEN_ATTRIBUTES = (
-    "statespace_lo", "statespace_hi", "occupancy", "resolution", "x_offset", "x_init",
-    "x_goal", "closed_set", "open_set", "est_cost_through", "cost_to_arrive", "came_from",
-    "path",
-)
 
 
 class MissingPart(Exception):
