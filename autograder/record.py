@@ -20,6 +20,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from autograder.judge.misconceptions import Named
+from autograder.judge.result import TestResult
 from autograder.late import Lateness, as_record, from_record
 
 
@@ -27,61 +28,26 @@ class RecordError(ValueError):
     """A ``grading.json`` that is not a record of this kit (torn, older, edited)."""
 
 
-@dataclass(frozen=True)
-class TestEntry:
-    """One rubric test's outcome in a record.
+def result_to_json(test: TestResult) -> dict:
+    """One test's result as plain data, the shape of ``grading.json``'s ``tests``."""
+    return {"name": test.name, "stub": test.stub, "score": test.score,
+            "max_score": test.max_score, "output": test.output, "hidden": test.hidden,
+            "evidence": test.evidence,
+            "misconception": test.misconception.to_json() if test.misconception else None}
 
-    Attributes
-    ----------
-    name, stub : str
-        The test and the rubric group (stub or ``integration``) it belongs to.
-    score, max_score : float
-        Points earned and possible.
-    output : str
-        The message for the student (markdown).
-    hidden : bool
-        Whether the test is hidden (withheld with ``after_published``).
-    evidence : dict
-        Plain facts of the run, as the check wrote them.
-    misconception : Named or None
-        The misconception the judge named for it.
+
+def result_from_json(data: Mapping) -> TestResult:
+    """The inverse of :func:`result_to_json`.
+
+    Raises
+    ------
+    RecordError
+        If ``data`` is not a test's result.
     """
-
-    __test__ = False  # not a pytest test class, whatever its name
-
-    name: str
-    stub: str
-    score: float
-    max_score: float
-    output: str
-    hidden: bool
-    evidence: dict = field(default_factory=dict)
-    misconception: Named | None = None
-
-    @property
-    def passed(self) -> bool:
-        return self.score >= self.max_score
-
-    def to_json(self) -> dict:
-        """As plain data, the shape of ``grading.json``'s ``tests``."""
-        return {"name": self.name, "stub": self.stub, "score": self.score,
-                "max_score": self.max_score, "output": self.output, "hidden": self.hidden,
-                "evidence": self.evidence,
-                "misconception": self.misconception.to_json() if self.misconception else None}
-
-    @classmethod
-    def from_json(cls, data: Mapping) -> TestEntry:
-        """The inverse of :meth:`to_json`.
-
-        Raises
-        ------
-        RecordError
-            If ``data`` is not a test entry.
-        """
-        named = data["misconception"]
-        return cls(_text(data, "name"), _text(data, "stub"), _number(data, "score"),
-                   _number(data, "max_score"), _text(data, "output"), _flag(data, "hidden"),
-                   _dict(data, "evidence"), None if named is None else Named.from_json(named))
+    named = data["misconception"]
+    return TestResult(_text(data, "name"), _text(data, "stub"), _number(data, "score"),
+                      _number(data, "max_score"), _text(data, "output"), _flag(data, "hidden"),
+                      _dict(data, "evidence"), None if named is None else Named.from_json(named))
 
 
 @dataclass(frozen=True)
@@ -138,7 +104,7 @@ class GradingRecord:
         Points earned per rubric group, every group present.
     notes : tuple of str
         Sentences on the whole submission, for the student.
-    tests : tuple of TestEntry
+    tests : tuple of TestResult
         Every test, in rubric order.
     seconds : float
         How long grading took (only here: results.json has no timings).
@@ -163,7 +129,7 @@ class GradingRecord:
     max_total: float = 0.0
     subtotals: Mapping[str, float] = field(default_factory=dict)
     notes: tuple[str, ...] = ()
-    tests: tuple[TestEntry, ...] = ()
+    tests: tuple[TestResult, ...] = ()
     seconds: float = 0.0
     world_seed: int | None = None
     sandbox: SandboxLayers | None = None
@@ -176,7 +142,7 @@ class GradingRecord:
         """Points possible in the rubric group ``stub``."""
         return sum(t.max_score for t in self.tests if t.stub == stub)
 
-    def tests_of(self, stub: str) -> tuple[TestEntry, ...]:
+    def tests_of(self, stub: str) -> tuple[TestResult, ...]:
         """The tests of the rubric group ``stub``, in rubric order."""
         return tuple(t for t in self.tests if t.stub == stub)
 
@@ -188,7 +154,7 @@ class GradingRecord:
             "source_sha256": self.source_sha256, "rubric": self.rubric,
             "status": self.status, "message": self.message, "total": self.total,
             "max": self.max_total, "subtotals": dict(self.subtotals),
-            "notes": list(self.notes), "tests": [t.to_json() for t in self.tests],
+            "notes": list(self.notes), "tests": [result_to_json(t) for t in self.tests],
             "seconds": self.seconds,
         }
         if self.sandbox is not None:
@@ -239,7 +205,7 @@ class GradingRecord:
             message=_text(data, "message"), total=_number(data, "total"),
             max_total=_number(data, "max"), subtotals=subtotals,
             notes=_strings(data["notes"], "notes"),
-            tests=tuple(TestEntry.from_json(t) for t in tests),
+            tests=tuple(result_from_json(t) for t in tests),
             seconds=_number(data, "seconds"), world_seed=seed,
             sandbox=SandboxLayers.from_json(data["sandbox"]) if "sandbox" in data else None)
 

@@ -26,12 +26,13 @@ from autograder.feedback.report import stub_section
 from autograder.grade.outputs import RECORD, dumps
 from autograder.grade.records import grade_one
 from autograder.grade.submission import Submission
+from autograder.judge.result import TestResult
 from autograder.limits import Limits
 from autograder.nbgrader import cell_feedback
 from autograder.nbgrader.autograde import OUTPUT
 from autograder.nbgrader.cells import SUBMISSION, cell_of
 from autograder.nbgrader.preprocessors import ClearStudentOutputs, HideHiddenTests, KitFeedback
-from autograder.record import GradingRecord, TestEntry
+from autograder.record import GradingRecord
 from autograder.sandbox.pool import ServerPool
 
 ASSIGNMENT = "hw2"
@@ -69,7 +70,7 @@ def pictures(fragment: str) -> list[Image.Image]:
     return decoded
 
 
-def failing(record: GradingRecord, stub: str) -> list[TestEntry]:
+def failing(record: GradingRecord, stub: str) -> list[TestResult]:
     return [t for t in record.tests if t.stub == stub and t.score < t.max_score]
 
 

@@ -18,8 +18,9 @@ from autograder.feedback.report import write_feedback
 from autograder.grade.records import grade_one
 from autograder.grade.submission import Submission
 from autograder.judge.misconceptions import Named
+from autograder.judge.result import TestResult
 from autograder.limits import Limits
-from autograder.record import GradingRecord, TestEntry
+from autograder.record import GradingRecord
 from autograder.sandbox.pool import ServerPool
 
 NAMES = ("reference", "four_connected", "own_tie_break", "bfs_order", "script_injection",
@@ -139,12 +140,12 @@ BFS = Named("bfs_order", "Breadth-first (FIFO) order that ignores costs", "Ch. 3
 
 
 def _test(name: str, score: float, max_score: float,
-          misconception: Named | None = None) -> TestEntry:
-    return TestEntry(name, name.split(".")[0], score, max_score, f"What {name} found.", False,
+          misconception: Named | None = None) -> TestResult:
+    return TestResult(name, name.split(".")[0], score, max_score, f"What {name} found.", False,
                      misconception=misconception)
 
 
-def _record(*tests: TestEntry, message: str = "graded") -> GradingRecord:
+def _record(*tests: TestResult, message: str = "graded") -> GradingRecord:
     return GradingRecord("ada", message=message, tests=tests)
 
 

@@ -36,7 +36,8 @@ from autograder.grade.similarity_report import (
 )
 from autograder.grade.submission import Submission
 from autograder.grade.summary import class_summary
-from autograder.record import GradingRecord, TestEntry
+from autograder.judge.result import TestResult
+from autograder.record import GradingRecord
 
 ROOT = Path(__file__).resolve().parents[1]
 SOLUTIONS = {p.stem: p.read_text() for p in INDEPENDENT}
@@ -79,7 +80,7 @@ def local_names(text: str, method: str) -> set[str]:
 def trace_record(student: str, state=(2.0, 0.0), seed=None) -> GradingRecord:
     """A record whose lesson trace failed with a wrong parent at step 2."""
     return GradingRecord(student, world_seed=seed, tests=(
-        TestEntry("solve.trace_dijkstra_5node", "solve", 0.0, 5.0, "", False,
+        TestResult("solve.trace_dijkstra_5node", "solve", 0.0, 5.0, "", False,
                   {"replay": "wrong_parent", "step": 2, "state": list(state)}),))
 
 

@@ -20,7 +20,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
-    from autograder.record import GradingRecord, TestEntry
+    from autograder.judge.result import TestResult
+    from autograder.record import GradingRecord
 
 NAMED, UNNAMED, HIDDEN, UNGRADED = "misconception", "unnamed", "hidden", "ungraded"
 NOT_GRADED = "Not graded:"  # how the judge starts a test it could not run at all
@@ -84,14 +85,14 @@ def fix_first(record: GradingRecord, withheld: Collection[str]) -> list[Priority
     failing = [(test, lost) for test, lost in failing if lost > 0]
     if failing and _nothing_ran(record.tests):
         return [_priority(UNGRADED, failing, record.message.rstrip("."))]
-    groups: dict[tuple[str, str], list[tuple[TestEntry, float]]] = {}
+    groups: dict[tuple[str, str], list[tuple[TestResult, float]]] = {}
     for test, lost in failing:
         groups.setdefault(_cause(test, test.name in withheld), []).append((test, lost))
     entries = [_priority(kind, tests) for (kind, _), tests in groups.items()]
     return sorted(entries, key=lambda entry: -entry.lost)  # stable: ties stay in rubric order
 
 
-def _nothing_ran(tests: Sequence[TestEntry]) -> bool:
+def _nothing_ran(tests: Sequence[TestResult]) -> bool:
     """Whether every test failed, unrun, for one and the same reason.
 
     Then one cause explains all of them, and the record's message names it:
@@ -101,7 +102,7 @@ def _nothing_ran(tests: Sequence[TestEntry]) -> bool:
     return len(outputs) == 1 and outputs.pop().startswith(NOT_GRADED)
 
 
-def _cause(test: TestEntry, withheld: bool) -> tuple[str, str]:
+def _cause(test: TestResult, withheld: bool) -> tuple[str, str]:
     """The key a failing test is grouped under."""
     if withheld:
         return HIDDEN, test.name
@@ -110,7 +111,7 @@ def _cause(test: TestEntry, withheld: bool) -> tuple[str, str]:
     return UNNAMED, test.stub
 
 
-def _priority(kind: str, failing: list[tuple[TestEntry, float]], message: str = "") -> Priority:
+def _priority(kind: str, failing: list[tuple[TestResult, float]], message: str = "") -> Priority:
     """The entry of one group of failing tests (all of the same cause)."""
     first = failing[0][0]
     named = first.misconception if kind == NAMED else None

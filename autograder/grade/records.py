@@ -18,7 +18,7 @@ from autograder.judge.placement import seed_for
 from autograder.judge.rubric import GROUPS
 from autograder.judge.rubric_file import tests_in_force
 from autograder.limits import Limits
-from autograder.record import GradingRecord, SandboxLayers, TestEntry
+from autograder.record import GradingRecord, SandboxLayers
 from autograder.sandbox.layers import missing_layers
 from autograder.sandbox.runner import run_request
 
@@ -104,7 +104,7 @@ def record_of(submission: Submission, source: bytes | None, result: SubmissionRe
         max_total=result.max_total,
         subtotals={group: round(result.subtotal(group), 4) for group in GROUPS},
         notes=(*_sentences(submission.note), *result.notes),
-        tests=tuple(_entry(t) for t in result.tests),
+        tests=tuple(result.tests),
         seconds=round(seconds, 3),
     )
 
@@ -112,8 +112,3 @@ def record_of(submission: Submission, source: bytes | None, result: SubmissionRe
 def _sentences(note: str | None) -> list[str]:
     """A discovery note as a sentence the student can read, or nothing."""
     return [note[0].upper() + note[1:] + "."] if note else []
-
-
-def _entry(test: TestResult) -> TestEntry:
-    return TestEntry(test.name, test.stub, test.score, test.max_score, test.output,
-                     test.hidden, test.evidence, test.misconception)

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from functools import cache
 
 from autograder.assignment import CALL_STUBS, FILENAME, GIVEN_ATTRIBUTES, STUBS, resource_path
@@ -23,6 +22,7 @@ from .evidence import declare
 from .gates import CALL_GROUPS, constant_answer
 from .misconceptions import STUB_OF, Named, describe
 from .misconceptions import name as name_misconception
+from .result import SubmissionResult, TestResult
 from .rubric import GROUPS, Test, cases_of
 from .rubric_file import tests_in_force
 from .snippets import rerun_snippet
@@ -37,47 +37,6 @@ EVIDENCE_READ = declare(__name__, {"grader_error", "missing"})
 # Status of a whole submission, most serious first.
 STATUS_ORDER = ("grader_error", "syntax_error", "import_error", "missing_class", "crashed",
                 "timeout", "missing_method", "ok")
-
-
-@dataclass
-class TestResult:
-    """One test's outcome for one submission."""
-
-    name: str
-    stub: str
-    score: float
-    max_score: float
-    output: str
-    hidden: bool
-    evidence: dict = field(default_factory=dict)
-    misconception: Named | None = None
-
-    @property
-    def passed(self) -> bool:
-        return self.score >= self.max_score
-
-
-@dataclass
-class SubmissionResult:
-    """Everything the judge concluded about one submission."""
-
-    student: str
-    status: str
-    message: str
-    tests: list[TestResult]
-    notes: list[str] = field(default_factory=list)
-    layers: list[str] | None = None  # sandbox layers in force in every probe (None: no probe)
-
-    @property
-    def total(self) -> float:
-        return sum(t.score for t in self.tests)
-
-    @property
-    def max_total(self) -> float:
-        return sum(t.max_score for t in self.tests)
-
-    def subtotal(self, stub: str) -> float:
-        return sum(t.score for t in self.tests if t.stub == stub)
 
 
 def canonical_sources(exclude: tuple[str, ...]) -> dict[str, str]:
