@@ -7,7 +7,7 @@ feedback pages, results.json, grades.csv, the summary, the nbgrader
 gradebook and Gradescope all read its attributes.
 
 The JSON is the contract with files already on disk: its keys and values
-are those the kit has always written, so a record read back and written
+are fixed, so a record read back and written
 again is the same file, and ``results.json`` and ``grades.csv`` made from
 either are byte-identical. A test's ``evidence`` stays a plain dict: its
 keys vary with the check that wrote it (the keys read are declared by their

@@ -163,6 +163,31 @@ def test_run_cell_scores_a_missing_file_zero(tmp_path, capsys):
     assert run_cell.main(["nonsense", "x.py"]) == 2
 
 
+def test_run_cell_refuses_weights_that_name_no_test_or_bad_points(tmp_path, capsys):
+    path = str(tmp_path / "P1_astar.py")
+    for weights in ("{}", '{"solve.efficiency": 1}', '{"distance.symmetric": -1}',
+                    '{"distance.symmetric": Infinity}', "[1]", "not json"):
+        assert run_cell.main(["distance", path, weights]) == 2, weights
+        assert "bad WEIGHTS" in capsys.readouterr().err
+
+
+def test_a_course_rubric_is_kept_only_while_init_is_given_one(tmp_path, monkeypatch):
+    from autograder.judge.rubric_file import RUBRIC_ENV
+
+    monkeypatch.setenv(RUBRIC_ENV, "")
+    rubric = tmp_path / "rubric.toml"
+    assert astar_kit(["rubric", "--init", str(rubric)]) == 0  # the kit's table, unedited
+    course = init_course(tmp_path / "course", "--rubric", str(rubric))
+    notebook = nbformat.read(course / "source" / ASSIGNMENT / cells.NOTEBOOK, as_version=4)
+    # The same points written as 2.0 by the file and 2 by the kit's table: not stale.
+    monkeypatch.setenv(RUBRIC_ENV, str(course / "rubric.toml"))
+    assert cells.stale_cells(notebook) == []
+    monkeypatch.setenv(RUBRIC_ENV, "")
+    assert (course / "rubric.toml").is_file()
+    init_course(course, "--force")
+    assert not (course / "rubric.toml").exists()  # else it would stay in force
+
+
 def test_run_cell_grades_the_file_discovery_finds_as_every_path_does(tmp_path, capsys):
     # nbgrader runs the cell beside the notebook; the file was handed in
     # renamed, in a subfolder (astar-kit grade and Gradescope grade it too).

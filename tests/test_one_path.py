@@ -2,9 +2,11 @@
 
 Each path finds the file its own way (a student folder, nbgrader's
 ``submitted/``, Gradescope's ``submission/``), and all three must then give
-every test the same points and every student the same status, under the
-kit's rubric and under an instructor's edited one (a test re-weighed, one
-turned off, one made visible).
+every test the same points and every student the same status, under an
+instructor's edited rubric (a test re-weighed, one turned off, one made
+visible); so must the course's graded cells, which nbgrader's own autograde
+runs, with the tests and points they carry. (The kit's own table is one
+more input to the same code; the other test files grade under it.)
 """
 
 from __future__ import annotations
@@ -22,7 +24,8 @@ from autograder.cli import main as astar_kit
 from autograder.gradescope.run import grade_folder
 from autograder.judge.placement import SECRET_ENV
 from autograder.judge.rubric_file import RUBRIC_ENV
-from autograder.nbgrader.cells import NOTEBOOK
+from autograder.nbgrader import run_cell
+from autograder.nbgrader.cells import NOTEBOOK, cell_weights
 
 REFERENCE = Path(__file__).resolve().parents[1] / "solutions" / "P1_astar.py"
 TOO_LARGE = b"# padding\n" * (1024 * 1024 // 10 + 1)
@@ -144,6 +147,21 @@ def test_the_three_paths_give_the_same_points_and_statuses(tmp_path, monkeypatch
             for g in GROUPS}
     assert cells == sums
     assert {cell: score for cell, (score, _) in grades(course, "ada").items()} == sums
+
+    # nbgrader's own autograde runs each graded cell, which passes its tests and
+    # points to run_cell: the same scores, for a file found beside the notebook
+    # or (eve) renamed in a subfolder.
+    for student in ("ada", "eve"):
+        folder = hand_in(tmp_path / "cells" / student, student)
+        for cell in notebook.cells:
+            grade_id = cell.metadata.get("nbgrader", {}).get("grade_id", "")
+            if not cell.metadata.get("nbgrader", {}).get("grade"):
+                continue
+            result = run_cell.grade_group(grade_id.removeprefix("astar_"),
+                                          folder / "P1_astar.py", cell_weights(cell.source))
+            assert per_test([t.__dict__ for t in result.tests]) == {
+                name: entry for name, entry in per_test(graded[student]["tests"]).items()
+                if name.split(".")[0] == grade_id.removeprefix("astar_")}, (student, grade_id)
 
     # The course's rubric.toml edited after init: its cells (and gradebook) no
     # longer fit it, so nothing is graded, and the message says how to mend it.

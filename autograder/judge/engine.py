@@ -60,7 +60,7 @@ def grade_source(student: str, source: bytes, limits: Limits | None = None,
     the rubric defines them.
     """
     limits = limits or Limits()
-    tests = tests or tests_in_force(seed)
+    tests = tests_in_force(seed) if tests is None else tests
     outcomes: dict[str, RunOutcome] = {}
     for group in GROUPS:
         cases = cases_of(tests, group)

@@ -108,7 +108,7 @@ def table() -> dict[str, Entry]:
     """The kit's rubric table (``rubric.toml``): test name -> its entry, in table order."""
     with TABLE.open("rb") as handle:
         sections = tomllib.load(handle)["tests"]
-    # Points stay as written (2, not 2.0), so the outputs read as they did.
+    # Points stay as written (2, not 2.0): results.json and grades.csv show them so.
     return {name: Entry(values["points"], bool(values["hidden"]), values["summary"])
             for name, values in sections.items()}
 

@@ -104,13 +104,19 @@ def _setting(path: Path, line: int, name: str, values, known: dict[str, Test]) -
                           + (f", not {', '.join(unknown)}" if unknown else ""))
     test = known[name]
     points = values.get("points", test.points)
-    if isinstance(points, bool) or not isinstance(points, int | float) or not math.isfinite(
-            points) or points < 0:
+    if not valid_points(points):
         raise RubricError(f"{where}: points of {name} must be a number >= 0, not {points!r}")
     for flag in ("hidden", "enabled"):
         if flag in values and not isinstance(values[flag], bool):
             raise RubricError(f"{where}: {flag} of {name} must be true or false")
-    return Setting(float(points), values.get("hidden", test.hidden), values.get("enabled", True))
+    # Kept as written, so a file that says what the kit's table says is the same rubric.
+    return Setting(points, values.get("hidden", test.hidden), values.get("enabled", True))
+
+
+def valid_points(points) -> bool:
+    """True for what a test may be worth: a finite number >= 0 (not a bool)."""
+    return (not isinstance(points, bool) and isinstance(points, int | float)
+            and math.isfinite(points) and points >= 0)
 
 
 def _check_every_stub_kept(path: Path, tests: tuple[Test, ...],
@@ -153,7 +159,12 @@ def tests_in_force(seed: int | None = None) -> tuple[Test, ...]:
     tests = all_tests(seed)
     if not path:
         return tests
-    return applied(tests, _settings(path, os.stat(path).st_mtime_ns))
+    try:
+        changed = os.stat(path).st_mtime_ns
+    except OSError as error:
+        raise RubricError(f"{path}: the rubric file in force ({RUBRIC_ENV}) cannot be read "
+                          f"({error.strerror})") from None
+    return applied(tests, _settings(path, changed))
 
 
 @lru_cache(maxsize=4)

@@ -10,11 +10,13 @@ the probe was sent: no expected answer beyond what the test states.
 
 from __future__ import annotations
 
+from autograder.assignment import CLASS, FILENAME, MODULE
+
 from .rubric import Case
 
 # How the release's lesson.py builds each of the lesson's worlds.
-LESSON_PLANNERS = {"graph": "lesson.dijkstra_planner(AStar)",
-                   "grid4": "lesson.astar_planner(AStar)"}
+LESSON_PLANNERS = {"graph": f"lesson.dijkstra_planner({CLASS})",
+                   "grid4": f"lesson.astar_planner({CLASS})"}
 MAX_CALLS = 8
 
 
@@ -22,7 +24,7 @@ def rerun_snippet(case: Case) -> str:
     """Markdown: a code block that reruns ``case`` with the student's file ('' if none)."""
     payload = case.payload
     if payload.get("geometry") in LESSON_PLANNERS:
-        lines = ["from P1_astar import AStar", "import lesson",
+        lines = [f"from {MODULE} import {CLASS}", "import lesson",
                  f"run = lesson.trace({LESSON_PLANNERS[payload['geometry']]})",
                  "lesson.print_trace(run)  # your run beside the lesson's table"]
     elif "world" in payload and not payload.get("geometry"):
@@ -30,16 +32,16 @@ def rerun_snippet(case: Case) -> str:
     else:
         return ""
     code = "\n".join(lines)
-    return f"To rerun this case, next to your `P1_astar.py`:\n\n```python\n{code}\n```"
+    return f"To rerun this case, next to your `{FILENAME}`:\n\n```python\n{code}\n```"
 
 
 def _world_lines(world: dict) -> list[str]:
     obstacles = ", ".join(f"({_point(lo)}, {_point(hi)})" for lo, hi in world["obstacles"])
     return [
-        "from P1_astar import AStar, DetOccupancyGrid2D",
+        f"from {MODULE} import {CLASS}, DetOccupancyGrid2D",
         f"occupancy = DetOccupancyGrid2D({_num(world['width'])}, {_num(world['height'])}, "
         f"[{obstacles}])",
-        f"astar = AStar({_point(world['lo'])}, {_point(world['hi'])}, "
+        f"astar = {CLASS}({_point(world['lo'])}, {_point(world['hi'])}, "
         f"{_point(world['start'])}, {_point(world['goal'])}, occupancy, "
         f"resolution={_num(world['resolution'])})",
     ]

@@ -94,15 +94,12 @@ def submission_folders(coursedir, assignment: str) -> dict[str, Path]:
     return {student: folder for student, folder in folders.items() if folder.is_dir()}
 
 
-def use_course_rubric(coursedir, assignment: str) -> None:
-    """Grade with the course's ``rubric.toml`` if it has one, and check its cells agree.
+def course_rubric_problem(coursedir, assignment: str) -> str | None:
+    """Put the course's ``rubric.toml`` in force if it has one; return why it cannot grade, or None.
 
-    Raises
-    ------
-    GradebookError
-        If the rubric file cannot be used, or the source notebook's graded
-        cells were written under another rubric (their points would not be
-        the kit's).
+    It cannot when the file is not a usable rubric, or when the source
+    notebook's graded cells were written under another rubric (their points
+    would not be the ones the kit records).
     """
     from autograder.judge.rubric_file import RubricError, use_rubric
 
@@ -111,19 +108,30 @@ def use_course_rubric(coursedir, assignment: str) -> None:
         try:
             use_rubric(rubric)
         except RubricError as error:
-            raise GradebookError(str(error)) from None
+            return str(error)
     source = Path(coursedir.format_path(coursedir.source_directory, ".", assignment)) / NOTEBOOK
-    if not source.is_file():
-        return
-    stale = stale_cells(nbformat.read(source, as_version=4))
-    if stale:
-        which = str(rubric) if rubric.is_file() else \
-            f"the kit's rubric (the course has no {COURSE_RUBRIC})"
-        raise GradebookError(
-            f"the graded cells of {source} were not written with {which}: "
+    stale = stale_cells(nbformat.read(source, as_version=4)) if source.is_file() else []
+    if not stale:
+        return None
+    which = str(rubric) if rubric.is_file() else \
+        f"the kit's rubric (the course has no {COURSE_RUBRIC})"
+    return (f"the graded cells of {source} were not written with {which}: "
             f"{'; '.join(stale)}. Rewrite them with `astar-kit nbgrader init --force"
             f"{' --rubric ' + str(rubric) if rubric.is_file() else ''}`, then `nbgrader "
             f"generate_assignment {assignment} --force`")
+
+
+def use_course_rubric(coursedir, assignment: str) -> None:
+    """Grade with the course's ``rubric.toml`` if it has one, and check its cells agree.
+
+    Raises
+    ------
+    GradebookError
+        With :func:`course_rubric_problem`'s reason, when there is one.
+    """
+    problem = course_rubric_problem(coursedir, assignment)
+    if problem:
+        raise GradebookError(problem)
 
 
 def find_submissions(coursedir, assignment: str, late: dict | None = None) -> list:

@@ -15,6 +15,7 @@ detail.
 
 from __future__ import annotations
 
+import ast
 import json
 from dataclasses import dataclass
 
@@ -103,6 +104,28 @@ def cell_of(grade_id: str) -> GradeCell | None:
     return next((cell for cell in grade_cells() if cell.grade_id == grade_id), None)
 
 
+def cell_weights(source: str) -> dict[str, float] | None:
+    """The tests and points a graded cell's source passes to the judge, or None.
+
+    Read from the cell's code as data (``ast``): the one string literal that
+    is a JSON object, as :func:`cell_source` writes it.
+    """
+    try:
+        tree = ast.parse(source)
+    except SyntaxError:
+        return None
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Constant) and isinstance(node.value, str) \
+                and node.value.startswith("{"):
+            try:
+                weights = json.loads(node.value)
+            except ValueError:
+                continue
+            if isinstance(weights, dict):
+                return {name: float(points) for name, points in weights.items()}
+    return None
+
+
 def stale_cells(notebook: nbformat.NotebookNode) -> list[str]:
     """Return the graded cells of ``notebook`` that grade other tests than the rubric in force.
 
@@ -114,7 +137,9 @@ def stale_cells(notebook: nbformat.NotebookNode) -> list[str]:
     sources = {cell.metadata.get("nbgrader", {}).get("grade_id"): cell.source
                for cell in notebook.cells if cell.metadata.get("nbgrader", {}).get("grade")}
     return [f"{kit.grade_id} grades other tests or points than the rubric's"
-            for kit in grade_cells() if repr(kit.weights_text) not in sources.get(kit.grade_id, "")]
+            for kit in grade_cells()
+            if cell_weights(sources.get(kit.grade_id, "")) != dict(
+                zip(kit.tests, map(float, kit.weights), strict=True))]
 
 
 def execute_timeout(cell) -> int:
@@ -127,7 +152,8 @@ def cell_source(cell: GradeCell) -> str:
     """Return the source of ``cell``: a visible note, then the hidden call to the judge."""
     return render("grade_cell.py.j2", stub=cell.stub, label=cell.label, points=cell.points,
                   points_text=f"{cell.points:g}", count=len(cell.tests),
-                  weights=cell.weights_text, timeout=CELL_TIMEOUT).rstrip("\n")
+                  weights=cell.weights_text, submission=SUBMISSION,
+                  timeout=CELL_TIMEOUT).rstrip("\n")
 
 
 def notebook_cell(cell: GradeCell) -> nbformat.NotebookNode:
@@ -145,7 +171,7 @@ def section_intro(cells: tuple[GradeCell, ...]) -> nbformat.NotebookNode:
     """Return the markdown cell that opens the autograded section of ``cells``."""
     lines = ["## Autograded checks", "",
              "The cells below are graded when your submission is autograded: each runs the "
-             "hidden tests of one method of `P1_astar.py` and shows its score in your feedback. "
+             f"hidden tests of one method of `{SUBMISSION}` and shows its score in your feedback. "
              "Running them here only prints what they grade. Leave them as they are "
              "(changes to them are undone when grading).", "",
              "| cell | points |", "|---|---|"]

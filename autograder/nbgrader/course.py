@@ -229,6 +229,13 @@ def write_course(spec: CourseSpec, plan: dict[Path, bytes], force: bool) -> list
         raise CourseError(f"{spec.source} exists: pass --force to replace it")
     if spec.source.exists():
         shutil.rmtree(spec.source)
+    kept_rubric = spec.root / COURSE_RUBRIC
+    if spec.rubric is None and kept_rubric.exists():
+        # The cells now carry the kit's points; a rubric file left in force
+        # would make every command refuse them.
+        kept_rubric.unlink()
+        notes.append(f"removed {kept_rubric}: the course now grades by the kit's rubric "
+                     "(pass --rubric to keep one)")
     for path, content in sorted(plan.items()):
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_bytes(content)

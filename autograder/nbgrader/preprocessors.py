@@ -162,13 +162,24 @@ class KitFeedback(NbGraderPreprocessor):
         from nbgrader.coursedir import CourseDirectory
 
         from . import cell_feedback
+        from .autograde import course_rubric_problem
 
         grading = resources["nbgrader"]
         who = f"{grading['student']}, {grading['assignment']}"
-        self._basis = cell_feedback.trusted_record(
-            CourseDirectory(parent=self), grading["assignment"], grading["student"])
+        coursedir = CourseDirectory(parent=self)
+        problem = course_rubric_problem(coursedir, grading["assignment"])
+        if problem:
+            # The cells were scored under other points than a grading now
+            # would give: explaining them from it would contradict the score.
+            self.log.error("%s: the kit's cells are not explained: %s", who, problem)
+            self._basis = cell_feedback.Basis(
+                None, "the course's rubric changed after this assignment was made "
+                      "(the course staff is told)")
+        else:
+            self._basis = cell_feedback.trusted_record(coursedir, grading["assignment"],
+                                                       grading["student"])
         record, origin = self._basis
-        if record is None:
+        if record is None and not problem:
             self.log.warning("%s: the kit's cells are not explained: %s", who, origin)
         else:
             self.log.info("%s: the kit's cells explained from %s", who, origin)

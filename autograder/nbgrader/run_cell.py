@@ -23,6 +23,7 @@ from autograder.grade.records import empty_result
 from autograder.grade.submission import NO_SOURCE, read_source
 from autograder.judge.engine import SubmissionResult, grade_source
 from autograder.judge.rubric import GROUPS, Test, all_tests
+from autograder.judge.rubric_file import valid_points
 
 from . import summary
 
@@ -42,43 +43,40 @@ def tests_of(group: str, weights: dict[str, float] | None = None) -> tuple[Test,
     mine = tuple(test for test in all_tests() if test.stub == group)
     if weights is None:
         return mine
+    if not weights:
+        raise ValueError(f"WEIGHTS names none of the tests of {group}")
     names = {test.name for test in mine}
     for name, points in weights.items():
         if name not in names:
             raise ValueError(f"{name!r} is not a test of {group}")
-        if isinstance(points, bool) or not isinstance(points, int | float) or not points >= 0:
+        if not valid_points(points):
             raise ValueError(f"the points of {name} must be a number >= 0, not {points!r}")
     return tuple(replace(test, points=weights[test.name]) for test in mine
                  if test.name in weights)
 
 
-def read_submission(path: Path) -> tuple[bytes | None, str | None]:
-    """Return the file's bytes, or None and why it cannot be graded.
-
-    The batch's reader (``grade.submission.read_source``), so an oversized or
-    unreadable file gets the same status and message in the cell as in
-    ``astar-kit grade``.
-    """
-    return read_source(path)
-
-
-def graded_file(path: Path) -> Path:
-    """The file the cell grades: ``path``, or the one discovery finds in its folder.
+def submitted_source(path: Path) -> tuple[bytes | None, str | None]:
+    """The bytes the cell grades, or None and why there are none.
 
     The cell names ``P1_astar.py`` beside the notebook; a student who handed
-    it in renamed or in a subfolder is graded as ``astar-kit grade`` and
-    ``astar-kit nbgrader autograde`` grade them (``layouts.student_folder``).
+    it in renamed or in a subfolder is found by the rule ``astar-kit grade``
+    and ``astar-kit nbgrader autograde`` use (``layouts.student_folder``), and
+    the file is read by the batch's reader (``grade.submission.read_source``),
+    so every path gives a file the same status and message.
     """
-    if path.is_file() or not path.parent.is_dir():
-        return path
-    return student_folder(path.parent, "notebook").path or path
+    if not path.exists() and path.parent.is_dir():
+        found = student_folder(path.parent, "notebook")
+        if found.path is None:
+            return None, found.problem
+        path = found.path
+    return read_source(path)
 
 
 def grade_group(group: str, path: Path, weights: dict[str, float] | None = None
                 ) -> SubmissionResult:
     """Grade ``group``'s tests on the file at ``path``; never raises for what the file does."""
     tests = tests_of(group, weights)
-    source, problem = read_submission(graded_file(path))
+    source, problem = submitted_source(path)
     if source is None:
         return empty_result("notebook", NO_SOURCE, problem, tests)
     return grade_source("notebook", source, tests=tests)
