@@ -22,11 +22,12 @@ import nbformat
 import pytest
 from test_discover import LMS_NAMES
 
+from autograder.assignment import GROUPS
 from autograder.cli import main as astar_kit
 from autograder.grade.records import record_of
 from autograder.grade.submission import Submission
 from autograder.judge import engine
-from autograder.judge.rubric import GROUPS, all_tests
+from autograder.judge.rubric import all_tests
 from autograder.limits import Limits
 from autograder.nbgrader import cells, leaks, run_cell, summary
 from autograder.nbgrader.course import CONFIG, CourseError, CourseSpec, plan_course, write_course

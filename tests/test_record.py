@@ -10,12 +10,13 @@ import json
 
 import pytest
 
+from autograder.assignment import GROUPS
 from autograder.grade.outputs import dumps, grades_csv, gradescope_results, read_record
 from autograder.grade.records import empty_result, record_of
 from autograder.grade.submission import Submission
 from autograder.judge import engine
 from autograder.judge.misconceptions import Named, either, name
-from autograder.judge.rubric import GROUPS, all_tests
+from autograder.judge.rubric import all_tests
 from autograder.late import Lateness
 from autograder.record import GradingRecord, RecordError, SandboxLayers
 

@@ -27,9 +27,9 @@ from pathlib import Path
 import jinja2
 import mistune
 
+from autograder.assignment import GROUPS
 from autograder.judge.evidence import declare
 from autograder.judge.placement import shifted
-from autograder.judge.rubric import GROUPS
 from autograder.judge.worlds import by_name
 from autograder.record import GradingRecord
 

@@ -14,7 +14,7 @@ import os
 import tempfile
 from pathlib import Path
 
-from autograder.judge.rubric import GROUPS
+from autograder.assignment import GROUPS
 from autograder.late import Lateness
 from autograder.record import GradingRecord
 

@@ -13,9 +13,9 @@ import hashlib
 import time
 
 from autograder import __version__
+from autograder.assignment import GROUPS
 from autograder.judge.engine import Runner, SubmissionResult, TestResult, grade_source
 from autograder.judge.placement import seed_for
-from autograder.judge.rubric import GROUPS
 from autograder.judge.rubric_file import tests_in_force
 from autograder.limits import Limits
 from autograder.record import GradingRecord, SandboxLayers

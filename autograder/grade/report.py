@@ -12,7 +12,7 @@ from pathlib import Path
 
 import jinja2
 
-from autograder.judge.rubric import GROUPS
+from autograder.assignment import GROUPS
 from autograder.record import GradingRecord
 
 from . import plots

@@ -11,7 +11,7 @@ from __future__ import annotations
 import statistics
 from pathlib import Path
 
-from autograder.judge.rubric import GROUPS
+from autograder.assignment import GROUPS
 from autograder.record import GradingRecord
 from autograder.sandbox.layers import warning_line
 

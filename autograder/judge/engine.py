@@ -12,7 +12,14 @@ from collections import Counter
 from collections.abc import Callable
 from functools import cache
 
-from autograder.assignment import CALL_STUBS, FILENAME, GIVEN_ATTRIBUTES, STUBS, resource_path
+from autograder.assignment import (
+    CALL_STUBS,
+    FILENAME,
+    GIVEN_ATTRIBUTES,
+    GROUPS,
+    STUBS,
+    resource_path,
+)
 from autograder.limits import Limits
 from autograder.sandbox.runner import RunOutcome, run_request
 
@@ -23,7 +30,7 @@ from .gates import CALL_GROUPS, constant_answer
 from .misconceptions import STUB_OF, Named, describe
 from .misconceptions import name as name_misconception
 from .result import SubmissionResult, TestResult
-from .rubric import GROUPS, Test, cases_of
+from .rubric import Test, cases_of
 from .rubric_file import tests_in_force
 from .snippets import rerun_snippet
 from .verdict import Verdict, failed

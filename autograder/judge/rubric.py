@@ -18,8 +18,6 @@ from pathlib import Path
 
 import tomllib
 
-from autograder.assignment import GROUPS  # noqa: F401 - the rubric's groups, for its readers
-
 from .verdict import Verdict
 
 

@@ -21,8 +21,7 @@ from dataclasses import dataclass
 
 import nbformat
 
-from autograder.assignment import FILENAME
-from autograder.judge.rubric import GROUPS
+from autograder.assignment import FILENAME, GROUPS
 from autograder.judge.rubric_file import tests_in_force
 from autograder.limits import Limits
 

@@ -18,11 +18,12 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
+from autograder.assignment import GROUPS
 from autograder.grade.layouts import student_folder
 from autograder.grade.records import empty_result
 from autograder.grade.submission import NO_SOURCE, read_source
 from autograder.judge.engine import SubmissionResult, grade_source
-from autograder.judge.rubric import GROUPS, Test, all_tests
+from autograder.judge.rubric import Test, all_tests
 from autograder.judge.rubric_file import valid_points
 
 from . import summary

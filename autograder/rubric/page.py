@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-from autograder.judge.rubric import GROUPS
+from autograder.assignment import GROUPS
 from autograder.judge.rubric_file import tests_in_force
 from autograder.record import GradingRecord
 
