@@ -28,7 +28,7 @@ from autograder.grade.records import grade_one
 from autograder.grade.submission import Submission
 from autograder.judge.result import TestResult
 from autograder.limits import Limits
-from autograder.nbgrader import cell_feedback
+from autograder.nbgrader import cell_feedback, cells
 from autograder.nbgrader.autograde import OUTPUT
 from autograder.nbgrader.cells import SUBMISSION, cell_of
 from autograder.nbgrader.preprocessors import ClearStudentOutputs, HideHiddenTests, KitFeedback
@@ -237,3 +237,26 @@ def test_a_cell_without_a_module_says_why_it_is_not_explained(tmp_path):
     text = visible_text(cell.outputs[1].data["text/html"])
     assert text == f"Note: The details of this cell are missing: no {SUBMISSION} of yours " \
                    "was found to explain."
+
+
+def test_cells_scored_under_another_rubric_are_not_explained_by_this_one(tmp_path, records,
+                                                                        caplog):
+    # The source notebook's solve cell carries other points than the rubric in
+    # force (the course's rubric.toml was edited after init): a grading now
+    # would contradict the cell's score, so the student is told the details
+    # are missing and the instructor why.
+    record = records["parent_not_updated"]
+    coursedir = course_with(tmp_path, "pat", source_of("parent_not_updated"), record)
+    kit = cells.grade_cells()
+    edited = [dataclasses.replace(c, weights=tuple(w + 1 for w in c.weights))
+              if c.stub == "solve" else c for c in kit]
+    source = tmp_path / "source" / ASSIGNMENT
+    source.mkdir(parents=True)
+    nbformat.write(nbformat.v4.new_notebook(cells=[cells.notebook_cell(c) for c in edited]),
+                   str(source / cells.NOTEBOOK))
+    (cell,) = explain(feedback_notebook(record.subtotal("solve")), coursedir).cells
+    text = visible_text(cell.outputs[1].data["text/html"])
+    assert text == ("Note: The details of this cell are missing: the course's rubric changed "
+                    "after this assignment was made (the course staff is told).")
+    assert "astar_solve grades other tests or points than the rubric's" in caplog.text
+    assert "astar_distance" not in caplog.text  # the cells that agree are not named
