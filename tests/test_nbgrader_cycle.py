@@ -29,7 +29,6 @@ time.
 
 from __future__ import annotations
 
-import base64
 import csv
 import io
 import json
@@ -45,7 +44,7 @@ from pathlib import Path
 import nbformat
 import pytest
 from corpus.materialize import source_of
-from PIL import Image
+from test_cell_feedback import pictures
 from test_nbgrader import (
     ASSIGNMENT,
     RELEASE,
@@ -393,17 +392,6 @@ def test_feedback_shows_the_report_its_explanation_and_nothing_of_the_hidden_cel
             assert message_start(test.output) in plain(text), (student, test.name)
 
 
-def embedded_pngs(page: str) -> list[Image.Image]:
-    """The images embedded in a feedback page, decoded (a broken one raises)."""
-    images = []
-    # nbconvert rewrites an HTML output: the attributes may come in any order
-    for data in re.findall(r'<img [^>]*src="data:image/png;base64,([^"]+)"', page):
-        image = Image.open(io.BytesIO(base64.b64decode(data)))
-        image.load()
-        images.append(image)
-    return images
-
-
 def test_a_bug_is_explained_in_nbgraders_feedback_as_in_the_kits(cycle):
     page = feedback_page(cycle, EXPLAINED).read_text()
     text = plain(feedback_text(page))
@@ -411,7 +399,7 @@ def test_a_bug_is_explained_in_nbgraders_feedback_as_in_the_kits(cycle):
     assert f"Likely misconception: {MISCONCEPTION} (Ch. 3 of the lesson" in text
     # the trace table, with the row where pat's search departs from the lesson's
     assert re.search(r"<tr>\s*<td>-&gt;</td>\s*<td>2</td>\s*<td>A</td>", page)
-    images = embedded_pngs(page)
+    images = pictures(page)
     assert images and all(image.format == "PNG" and image.size[0] > 100 for image in images)
     assert "cells explained from a grading made now" in cycle.logs["generate_feedback"].stderr
 
@@ -424,7 +412,7 @@ def test_after_published_the_feedback_holds_no_hidden_detail(cycle):
     assert "shown when grades are published" in text
     assert MISCONCEPTION not in text
     assert "the lesson popped" not in text  # no trace table
-    assert "<img" not in page and embedded_pngs(page) == []
+    assert "<img" not in page and pictures(page) == []
     for test in failing(result):
         assert f"hidden test {test.name}:" in text  # pass/fail and points only
         assert message_start(test.output) not in text, test.name
